@@ -1,0 +1,1 @@
+"""dexlift: the Drake cell (models, scenarios, station, simulation) and the command line."""

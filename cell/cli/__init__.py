@@ -1,0 +1,1 @@
+"""The ``dexlift`` command line: one module per subcommand, ``main`` dispatches."""

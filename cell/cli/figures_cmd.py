@@ -1,0 +1,37 @@
+"""``dexlift figures``: PNGs of the paper's Fig. 4 and Fig. 10."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from functools import partial
+from pathlib import Path
+
+from cell.io import write_with
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "figures",
+        help="PNGs of the paper's Fig. 4 and Fig. 10",
+        description="Fig. 4 (vertical lift, L = 1 m, q = 1 N/m, k = 0.2) and Fig. 10 (T2 of "
+                    "the four materials over the k = 0.1 ... 3 envelope) as PNG files.",
+    )
+    p.add_argument("-o", "--output-dir", type=Path, required=True, metavar="DIR")
+    p.add_argument("--dpi", type=int, default=150)
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from planning.figures import fig4_vertical_lift, fig10_dexterous_paths
+    from planning.materials import table1
+
+    figures = {
+        "fig4_vertical_lift.png": fig4_vertical_lift(),
+        "fig10_dexterous_paths.png": fig10_dexterous_paths(table1().values()),
+    }
+    for name, fig in figures.items():
+        target = args.output_dir / name
+        write_with(target, partial(fig.savefig, dpi=args.dpi, format="png"))
+        print(f"wrote {target}", file=sys.stderr)
+    return 0

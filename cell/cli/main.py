@@ -1,0 +1,45 @@
+"""``dexlift``: the command line. Each subcommand lives in its own module.
+
+Exit status: 0 on success, 1 when a run found no feasible result (e.g. no plan), 2 on bad
+input (one line on stderr naming the field and what is accepted, no output file).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+from cell.cli import figures_cmd, path_cmd
+from cell.cli.common import EXIT_BAD_INPUT, OneLineParser, fail
+from planning.errors import InputError
+
+COMMANDS = (path_cmd, figures_cmd)
+
+
+def build_parser() -> OneLineParser:
+    parser = OneLineParser(
+        prog="dexlift",
+        description="Lift a textile strip by one end with a pneumatic gripper: the paper's "
+                    "catenary model, lift paths T1/T2, planning and simulation in Drake.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                parser_class=OneLineParser)
+    for command in COMMANDS:
+        command.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    prog = f"dexlift {args.command}"
+    try:
+        return int(args.run(args))
+    except InputError as err:
+        return fail(prog, str(err), EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        return fail(prog, "interrupted", 130)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,91 @@
+"""``dexlift path``: the waypoints of T1 or T2 for a material, as CSV or JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from cell.cli.common import non_negative_float, positive_float
+from cell.io import write_text
+from planning.materials import Material, load_material_file, material
+from planning.paths import DEFAULT_STEP_M, GripperGeometry, LiftPath, lift_path
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "path",
+        help="waypoints of the lift path T1 or T2 for a material",
+        description=(
+            "Waypoints of the lift path (paper Algorithm 1 for T2; reorient-then-lift for T1) "
+            "in the strip frame and in the cell frame."
+        ),
+    )
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--material", type=int, choices=[1, 2, 3, 4],
+                        help="a material of the paper's Table 1")
+    source.add_argument("--material-file", type=Path, metavar="F",
+                        help="a YAML file with one material's fields (see models/materials)")
+    p.add_argument("--length", type=positive_float, metavar="M",
+                   help="the strip's full length in m (default: the material's, 0.5 m); "
+                        "the catenary length is it less C + D")
+    p.add_argument("--k", type=positive_float, metavar="K",
+                   help="friction with the covering (default: the material's)")
+    p.add_argument("--step", type=positive_float, default=DEFAULT_STEP_M, metavar="M",
+                   help="waypoint spacing in m (default 0.001)")
+    p.add_argument("--method", choices=["T1", "T2"], default="T2",
+                   help="T2: dexterous lift of the shifted TCP (default); T1: classic TCP, "
+                        "reorient then lift")
+    p.add_argument("--edge-offset", type=non_negative_float, default=None, metavar="M",
+                   help="C, from the strip's gripped edge to the face, m (default 0.005)")
+    p.add_argument("--gripper-diameter", type=positive_float, default=None, metavar="M",
+                   help="D, the face's diameter, m (default 0.050)")
+    p.add_argument("--format", choices=["csv", "json"], default=None,
+                   help="output format (default: from -o's extension, else csv)")
+    p.add_argument("-o", "--output", type=Path, metavar="FILE",
+                   help="output file (default: stdout)")
+    p.set_defaults(run=run)
+
+
+def build_path(args: argparse.Namespace) -> tuple[Material, LiftPath]:
+    """The material and the path the arguments ask for (raises InputError on bad input)."""
+    mat = material(args.material) if args.material is not None \
+        else load_material_file(args.material_file)
+    defaults = GripperGeometry()
+    gripper = GripperGeometry(
+        edge_offset_m=defaults.edge_offset_m if args.edge_offset is None else args.edge_offset,
+        diameter_m=defaults.diameter_m if args.gripper_diameter is None else args.gripper_diameter,
+    )
+    path = lift_path(
+        args.method,
+        strip_length_m=mat.length_m if args.length is None else args.length,
+        k=mat.k_covering if args.k is None else args.k,
+        thickness_m=mat.thickness_m,
+        gripper=gripper,
+        step_m=args.step,
+    )
+    return mat, path
+
+
+def render(mat: Material, path: LiftPath, fmt: str) -> str:
+    meta = {"material": mat.label, "material_number": mat.number, **path.meta}
+    if fmt == "json":
+        doc = {"meta": meta, "waypoints": path.waypoints.to_dict(orient="records")}
+        return json.dumps(doc, indent=1) + "\n"
+    return path.waypoints.to_csv(index=False, float_format="%.9g")
+
+
+def run(args: argparse.Namespace) -> int:
+    fmt = args.format
+    if fmt is None:
+        fmt = "json" if args.output is not None and args.output.suffix == ".json" else "csv"
+    mat, path = build_path(args)
+    text = render(mat, path, fmt)
+    if args.output is None:
+        sys.stdout.write(text)
+    else:
+        write_text(args.output, text)
+        print(f"wrote {len(path)} waypoints ({path.method}, {mat.label}) to {args.output}",
+              file=sys.stderr)
+    return 0
