@@ -25,7 +25,9 @@ L, where the whole catenary length hangs and the free end just reaches the cover
   until A is at height L. Turning about the face centre swings the edge A down by D/2 sin alpha;
   where the face is lower than D/2 + clearance at the grasp, T1 first lifts straight up by the
   least amount that keeps A at least ``clearance_m`` above the covering throughout the turn
-  (segment ``pre-lift``). The turn's waypoints are spaced so that A moves at most one step.
+  (segment ``pre-lift``); the default clearance is the grasp height itself, so A never dips
+  below where it was at the grasp and the pre-lift is exactly D/2. The turn's waypoints are
+  spaced so that A moves at most one step.
 """
 
 from __future__ import annotations
@@ -280,7 +282,10 @@ def lift_path(
         thickness_m: the strip's thickness (m); the face starts at thickness + grasp gap.
         gripper: C, D and the grasp gap; default ``GripperGeometry()``.
         step_m: waypoint spacing (m), default 1 mm.
-        clearance_m: T1's least height of A during the turn (m); default thickness + 1 mm.
+        clearance_m: T1's least height of A above the covering during the turn (m); default
+            the grasp height (thickness + grasp gap): A never dips below where it was at the
+            grasp, so the face stays as clear of the covering (and of the strip lying under A)
+            as the grasp itself.
         placement: the strip's pose in the cell; default ``StripPlacement()``.
     """
     gripper = gripper or GripperGeometry()
@@ -300,7 +305,7 @@ def lift_path(
                               align_diameter_m=gripper.diameter_m, placement=placement)
         clearance = None
     elif method == "T1":
-        clearance = thickness_m + 1e-3 if clearance_m is None else clearance_m
+        clearance = z_start if clearance_m is None else clearance_m
         path = classic_path(length_m=L, diameter_m=gripper.diameter_m, step_m=step_m,
                             z_start_m=z_start, clearance_m=clearance, placement=placement)
     else:

@@ -88,7 +88,7 @@ def test_T1_turns_clear_of_the_table_then_lifts(number):
     wp = path.waypoints
     r = GRIPPER.diameter_m / 2
     clearance = path.meta["clearance_m"]
-    assert clearance == pytest.approx(m.thickness_m + 1e-3)
+    assert clearance == pytest.approx(m.thickness_m + 0.005)  # A never below its grasp height
     assert list(dict.fromkeys(wp.segment)) == ["pre-lift", "reorient", "lift"]
     # The classic TCP stays above the face centre at the grasp: x = L + D/2.
     L = path.meta["catenary_length_m"]

@@ -8,7 +8,9 @@ import sys
 from pathlib import Path
 
 from cell.cli.common import non_negative_float, positive_float
+from cell.cli.scenario_args import add_scenario_arguments, scenario_from_args
 from cell.io import write_text
+from cell.scenario import Scenario, save_resolved
 from planning.materials import Material, load_material_file, material
 from planning.paths import DEFAULT_STEP_M, GripperGeometry, LiftPath, lift_path
 
@@ -44,12 +46,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--format", choices=["csv", "json"], default=None,
                    help="output format (default: from -o's extension, else csv)")
     p.add_argument("-o", "--output", type=Path, metavar="FILE",
-                   help="output file (default: stdout)")
+                   help="output file (default: stdout); the resolved scenario is written next "
+                        "to it as FILE.scenario.yaml")
+    add_scenario_arguments(p)
     p.set_defaults(run=run)
 
 
-def build_path(args: argparse.Namespace) -> tuple[Material, LiftPath]:
-    """The material and the path the arguments ask for (raises InputError on bad input)."""
+def build_path(args: argparse.Namespace, scenario: Scenario) -> tuple[Material, LiftPath]:
+    """The material and the path the arguments ask for (raises InputError on bad input).
+
+    The strip's placement in the cell comes from the scenario.
+    """
     mat = material(args.material) if args.material is not None \
         else load_material_file(args.material_file)
     defaults = GripperGeometry()
@@ -64,6 +71,7 @@ def build_path(args: argparse.Namespace) -> tuple[Material, LiftPath]:
         thickness_m=mat.thickness_m,
         gripper=gripper,
         step_m=args.step,
+        placement=scenario.strip_placement(),
     )
     return mat, path
 
@@ -80,12 +88,15 @@ def run(args: argparse.Namespace) -> int:
     fmt = args.format
     if fmt is None:
         fmt = "json" if args.output is not None and args.output.suffix == ".json" else "csv"
-    mat, path = build_path(args)
+    scenario = scenario_from_args(args)
+    mat, path = build_path(args, scenario)
+    path.meta["scenario"] = args.scenario_name
     text = render(mat, path, fmt)
     if args.output is None:
         sys.stdout.write(text)
     else:
         write_text(args.output, text)
+        save_resolved(scenario, args.output)
         print(f"wrote {len(path)} waypoints ({path.method}, {mat.label}) to {args.output}",
               file=sys.stderr)
     return 0

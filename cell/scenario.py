@@ -1,0 +1,282 @@
+"""The typed scenario of a dexlift run, loaded with Drake's ``yaml_load_typed``.
+
+A scenario says which cell is built and how it is used: the material, the gripper (G1/G2), the
+TCP, the strip's placement on the table, the working arm, planning and simulation settings and
+the random seed. Named scenarios live in one YAML file (``models/cell/scenarios.yaml`` ships
+``default`` and a few variants); a command line picks one with ``--scenario FILE`` and
+``--scenario-name NAME`` and overrides any field with ``--scenario-text 'YAML'`` (Drake's
+``hardware_sim`` idiom). The resolved scenario is written next to every result
+(``save_resolved``), so a result says how it was made.
+
+Every field is checked against the schema before it is loaded, so a bad file gets one line that
+names the field (``scenario placement.x_m: expected a number, got 'abc'``).
+"""
+
+
+import dataclasses as dc
+import math
+import typing
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from cell.io import write_text
+from models import MODELS_DIR
+from planning.errors import InputError
+from planning.geometry import StripPlacement
+
+SCENARIOS_FILE = MODELS_DIR / "cell" / "scenarios.yaml"
+"""The shipped named scenarios."""
+
+COVERING_TOP_Z_M = 0.803
+"""Height of the covering's top surface in the world (m): models/table (0.80 m top + 3 mm)."""
+
+
+@dc.dataclass
+class Placement:
+    """The strip's placement on the covering: its free end and its direction (see S).
+
+    Attributes:
+        x_m, y_m: the free end's position in the world (m).
+        yaw_deg: rotation of the strip frame S about world z (deg); -90 lays it along -y.
+    """
+
+    x_m: float = 0.50
+    y_m: float = -0.30
+    yaw_deg: float = -90.0
+
+
+@dc.dataclass
+class PlanningSettings:
+    """Joint-space planning (KinematicTrajectoryOptimization) settings.
+
+    Attributes:
+        step_m: waypoint spacing of the lift path (m).
+        max_tcp_speed_m_per_s: the TCP's speed limit (m/s); slow for the quasi-static model.
+        duration_s: the motion's duration (s); 0 = the shortest one under the limits.
+        num_control_points: B-spline control points of the joint trajectory.
+        min_distance_m: least distance of the robot and tool to the table and to itself (m).
+        position_tolerance_m: TCP position error allowed at every waypoint (m).
+        orientation_tolerance_deg: TCP orientation error allowed at every waypoint (deg).
+    """
+
+    step_m: float = 0.001
+    max_tcp_speed_m_per_s: float = 0.05
+    duration_s: float = 0.0
+    num_control_points: int = 24
+    min_distance_m: float = 0.003
+    position_tolerance_m: float = 0.001
+    orientation_tolerance_deg: float = 0.5
+
+
+@dc.dataclass
+class SimulationSettings:
+    """Lift simulation settings.
+
+    Attributes:
+        time_step_s: the discrete plant's time step (s).
+        num_links: links of the discretised strip.
+        pressure_kpa: the gripper's supply pressure (kPa, gauge).
+        sensor_rate_hz: the Nano17's sampling rate (Hz).
+        grasp_s: duration of the grasp stage (s).
+        hold_s: duration of the hold stage (s).
+    """
+
+    time_step_s: float = 0.001
+    num_links: int = 50
+    pressure_kpa: float = 150.0
+    sensor_rate_hz: float = 500.0
+    grasp_s: float = 1.0
+    hold_s: float = 2.0
+
+
+@dc.dataclass
+class Scenario:
+    """A dexlift scenario (see the module docstring).
+
+    Attributes:
+        material: a material number of the paper's Table 1 (1-4); ignored if material_file.
+        material_file: a user material YAML file ("" = use ``material``).
+        gripper: ``G1`` (classic grid) or ``G2`` (rounded grid).
+        tcp: ``auto`` (T1 classic, T2 shifted), ``classic`` or ``shifted``.
+        working_arm: ``right`` or ``left``; the other arm stays parked.
+        placement: the strip on the covering.
+        planning: planning settings.
+        simulation: simulation settings.
+        random_seed: seed of every randomised part.
+        directives: model directives (package URIs) composing the cell without its tool.
+    """
+
+    material: int = 4
+    material_file: str = ""
+    gripper: str = "G2"
+    tcp: str = "auto"
+    working_arm: str = "right"
+    placement: Placement = dc.field(default_factory=Placement)
+    planning: PlanningSettings = dc.field(default_factory=PlanningSettings)
+    simulation: SimulationSettings = dc.field(default_factory=SimulationSettings)
+    random_seed: int = 0
+    directives: list[str] = dc.field(
+        default_factory=lambda: ["package://dexlift/cell/cell.dmd.yaml"]
+    )
+
+    @property
+    def tool_directives(self) -> str:
+        """The directives of the tool (Nano17 + gripper) on the working arm."""
+        return f"package://dexlift/cell/tool_{self.working_arm}_{self.gripper.lower()}.dmd.yaml"
+
+    def strip_placement(self) -> StripPlacement:
+        p = self.placement
+        return StripPlacement(x_m=p.x_m, y_m=p.y_m, z_m=COVERING_TOP_Z_M, yaw_deg=p.yaw_deg)
+
+    def tcp_for(self, method: str) -> str:
+        """The TCP frame a path method uses: T1 the classic TCP, T2 the shifted one."""
+        if self.tcp != "auto":
+            return self.tcp
+        return "classic" if method in ("T1", "A", "B") else "shifted"
+
+
+# ----------------------------------------------------------------------------------------------
+# Checking raw YAML against the schema, so that errors name the field.
+
+_POSITIVE = {
+    "planning.step_m", "planning.max_tcp_speed_m_per_s", "planning.num_control_points",
+    "planning.position_tolerance_m", "planning.orientation_tolerance_deg",
+    "simulation.time_step_s", "simulation.num_links", "simulation.sensor_rate_hz",
+}
+_NON_NEGATIVE = {
+    "planning.duration_s", "planning.min_distance_m", "simulation.pressure_kpa",
+    "simulation.grasp_s", "simulation.hold_s", "random_seed",
+}
+_CHOICES = {
+    "gripper": ("G1", "G2"),
+    "tcp": ("auto", "classic", "shifted"),
+    "working_arm": ("right", "left"),
+}
+
+
+def _describe(tp: Any) -> str:
+    return {int: "an integer", float: "a number", str: "text", bool: "true or false"}.get(
+        tp, getattr(tp, "__name__", str(tp)))
+
+
+def _check(data: Any, schema: type, path: str) -> None:
+    if not isinstance(data, dict):
+        raise InputError(f"scenario {path or '(top level)'}", "a mapping of fields",
+                         type(data).__name__)
+    hints = typing.get_type_hints(schema)
+    names = [f.name for f in dc.fields(schema)]
+    for key, value in data.items():
+        where = f"{path}.{key}" if path else str(key)
+        if key not in names:
+            raise InputError(f"scenario {where}", "one of the fields " + ", ".join(names),
+                             detail="unknown field")
+        tp = hints[key]
+        if dc.is_dataclass(tp):
+            _check(value, tp, where)
+        elif typing.get_origin(tp) is list:
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                raise InputError(f"scenario {where}", "a list of text", value)
+        elif tp is float:
+            if isinstance(value, bool) or not isinstance(value, int | float) \
+                    or not math.isfinite(value):
+                raise InputError(f"scenario {where}", "a finite number", value)
+        elif tp is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InputError(f"scenario {where}", "an integer", value)
+        elif tp is str and not isinstance(value, str):
+            raise InputError(f"scenario {where}", "text", value)
+        elif tp is bool and not isinstance(value, bool):
+            raise InputError(f"scenario {where}", _describe(tp), value)
+
+
+def validate(scenario: Scenario) -> Scenario:
+    """Checks the values' ranges; returns the scenario."""
+    for key, accepted in _CHOICES.items():
+        value = getattr(scenario, key)
+        if value not in accepted:
+            raise InputError(f"scenario {key}", "one of " + ", ".join(accepted), value)
+    if not scenario.material_file and scenario.material not in (1, 2, 3, 4):
+        raise InputError("scenario material", "one of 1, 2, 3, 4 (the paper's Table 1)",
+                         scenario.material)
+    for group in ("planning", "simulation"):
+        settings = getattr(scenario, group)
+        for f in dc.fields(settings):
+            name = f"{group}.{f.name}"
+            value = getattr(settings, f.name)
+            if name in _POSITIVE and not value > 0:
+                raise InputError(f"scenario {name}", "a number > 0", value)
+            if name in _NON_NEGATIVE and not value >= 0:
+                raise InputError(f"scenario {name}", "a number >= 0", value)
+    if scenario.random_seed < 0:
+        raise InputError("scenario random_seed", "an integer >= 0", scenario.random_seed)
+    if not scenario.directives:
+        raise InputError("scenario directives", "at least one directives file")
+    return scenario
+
+
+def _parse_yaml(text: str, where: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or "not valid YAML"
+        raise InputError(where, "valid YAML", detail=f"{problem}{at}") from None
+
+
+def _load_checked(data: Any, defaults: Scenario, where: str) -> Scenario:
+    if data is None:
+        return defaults
+    _check(data, Scenario, "")
+    try:
+        return yaml_load_typed(schema=Scenario, data=yaml.safe_dump(data), defaults=defaults)
+    except (RuntimeError, ValueError, TypeError) as err:  # anything the pre-check missed
+        raise InputError(where, "fields matching the Scenario schema",
+                         detail=str(err).splitlines()[0]) from None
+
+
+def load_scenario(
+    *, filename: str | Path | None = None, name: str = "default", text: str | None = None
+) -> Scenario:
+    """Loads scenario ``name`` from ``filename`` (default: the shipped file), then ``text``.
+
+    Args:
+        filename: a YAML file mapping scenario names to scenarios.
+        name: which scenario of the file.
+        text: YAML overriding any fields of it (e.g. ``"{gripper: G1, placement: {x_m: 0.6}}"``).
+
+    Raises:
+        InputError: an unreadable file, broken YAML, an unknown scenario name or field, a value
+            of the wrong type or out of range. The message names the field.
+    """
+    path = Path(filename) if filename is not None else SCENARIOS_FILE
+    try:
+        raw = _parse_yaml(path.read_text(encoding="utf-8"), f"scenario file {path.name}")
+    except OSError as err:
+        raise InputError("--scenario", "a readable YAML file", str(path),
+                         detail=err.strerror or type(err).__name__) from None
+    if not isinstance(raw, dict):
+        raise InputError(f"scenario file {path.name}", "a mapping of scenario names to scenarios",
+                         type(raw).__name__)
+    if name not in raw:
+        raise InputError("--scenario-name", "one of " + ", ".join(map(str, raw)), name)
+    scenario = _load_checked(raw[name], Scenario(), f"scenario {name}")
+    if text:
+        scenario = _load_checked(_parse_yaml(text, "--scenario-text"), scenario, "--scenario-text")
+    return validate(scenario)
+
+
+def dump(scenario: Scenario) -> str:
+    """The scenario as YAML (every field, resolved)."""
+    return yaml_dump_typed(scenario)
+
+
+def save_resolved(scenario: Scenario, result_path: str | Path) -> Path:
+    """Writes the resolved scenario next to a result: ``<result>.scenario.yaml``."""
+    result_path = Path(result_path)
+    target = result_path.with_name(result_path.name + ".scenario.yaml")
+    return write_text(target, "# resolved dexlift scenario of " + result_path.name + "\n"
+                      + dump(scenario))

@@ -1,0 +1,124 @@
+"""One builder: a scenario becomes the Drake diagram of the cell.
+
+``build_cell`` composes the cell from the scenario's model directives (robot and table, then the
+tool on the working arm: Nano17 and gripper G1/G2) into a MultibodyPlant and SceneGraph. The
+planner builds it continuous (``time_step_s=0``) and the simulation discrete, with the strip
+added through ``add_models`` before the plant is finalised: both use the same models, so the
+planned and the simulated cell cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
+from pydrake.multibody.parsing import (
+    LoadModelDirectives,
+    Parser,
+    ProcessModelDirectives,
+)
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.tree import Frame, ModelInstanceIndex
+from pydrake.systems.framework import Diagram, DiagramBuilder
+
+from cell import robot
+from cell.packages import make_parser
+from cell.scenario import Scenario
+
+ModelAdder = Callable[[MultibodyPlant, Parser], None]
+
+
+@dataclass
+class Cell:
+    """The built cell.
+
+    Attributes:
+        diagram: the diagram (plant, scene graph, and any visualiser).
+        plant: the MultibodyPlant.
+        scene_graph: the SceneGraph.
+        scenario: the scenario it was built from.
+        models: model instances by name (``sda10f``, ``table``, ``nano17``, ``gripper``, ...).
+    """
+
+    diagram: Diagram
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    scenario: Scenario
+    models: dict[str, ModelInstanceIndex] = field(default_factory=dict)
+
+    @property
+    def robot(self) -> ModelInstanceIndex:
+        return self.models["sda10f"]
+
+    def tcp_frame(self, tcp: str) -> Frame:
+        """The gripper's ``tcp_classic`` or ``tcp_shifted`` frame."""
+        return self.plant.GetFrameByName(f"tcp_{tcp}", self.models["gripper"])
+
+    @property
+    def flange_frame(self) -> Frame:
+        return self.plant.GetFrameByName(f"arm_{self.scenario.working_arm}_link_tool0",
+                                         self.robot)
+
+    @property
+    def covering_frame(self) -> Frame:
+        return self.plant.GetFrameByName("covering_top", self.models["table"])
+
+    def planned_joint_names(self) -> list[str]:
+        """Torso and the working arm, in ROS controller order (torso b1, then the arm)."""
+        return robot.planned_joints(self.scenario.working_arm)
+
+    def default_positions(self) -> np.ndarray:
+        """The robot's nominal configuration: the working arm ready, the other arm parked."""
+        return robot.nominal_positions(self.plant, self.scenario.working_arm)
+
+
+def build_cell(
+    *,
+    scenario: Scenario,
+    time_step_s: float = 0.0,
+    add_models: ModelAdder | None = None,
+    meshcat: Meshcat | None = None,
+    builder: DiagramBuilder | None = None,
+) -> Cell:
+    """Builds the cell of ``scenario``.
+
+    Args:
+        scenario: what to build (directives, working arm, gripper).
+        time_step_s: 0 for a continuous plant (planning), > 0 for a discrete one (simulation).
+        add_models: called with (plant, parser) before ``Finalize`` to add more models, e.g. the
+            strip.
+        meshcat: when given, a MeshcatVisualizer (illustration geometry) is added.
+        builder: add the cell to this builder instead of building its diagram (the caller then
+            builds it; ``Cell.diagram`` is None until then).
+
+    Returns:
+        The cell, with the robot's positions defaulted to ``Cell.default_positions()``.
+    """
+    own_builder = builder is None
+    builder = builder or DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step_s)
+    plant.set_name("plant")
+    parser = make_parser(plant)
+    added = []
+    for uri in [*scenario.directives, scenario.tool_directives]:
+        directives = LoadModelDirectives(parser.package_map().ResolveUrl(uri))
+        added += ProcessModelDirectives(directives, plant, parser)
+    if add_models is not None:
+        add_models(plant, parser)
+    plant.Finalize()
+    models = {plant.GetModelInstanceName(m.model_instance): m.model_instance for m in added}
+    cell = Cell(diagram=None, plant=plant, scene_graph=scene_graph,
+                scenario=scenario, models=models)
+    plant.SetDefaultPositions(cell.robot, cell.default_positions())
+    if meshcat is not None:
+        MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+    if own_builder:
+        cell.diagram = builder.Build()
+    return cell
+
+
+def model_instance(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
+    return plant.GetModelInstanceByName(name)
