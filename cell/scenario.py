@@ -33,6 +33,11 @@ SCENARIOS_FILE = MODELS_DIR / "cell" / "scenarios.yaml"
 COVERING_TOP_Z_M = 0.803
 """Height of the covering's top surface in the world (m): models/table (0.80 m top + 3 mm)."""
 
+COVERING_X_RANGE_M = (0.25, 1.05)
+COVERING_Y_RANGE_M = (-1.00, 0.20)
+"""The covering's extent in the world (m): the 1.2 x 0.8 m table of models/table turned 90 deg
+about z and centred at (0.65, -0.40) by models/cell/cell.dmd.yaml."""
+
 
 @dc.dataclass
 class Placement:

@@ -9,11 +9,13 @@ planned and the simulated cell cannot drift apart.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import (
     LoadModelDirectives,
     Parser,
@@ -73,6 +75,12 @@ class Cell:
         """The robot's nominal configuration: the working arm ready, the other arm parked."""
         return robot.nominal_positions(self.plant, self.scenario.working_arm)
 
+    def robot_joint_names(self) -> list[str]:
+        """The robot's one-dof joints in position order."""
+        joints = [self.plant.get_joint(i) for i in self.plant.GetJointIndices(self.robot)]
+        return [j.name() for j in sorted(joints, key=lambda j: j.position_start())
+                if j.num_positions() == 1]
+
 
 def build_cell(
     *,
@@ -81,6 +89,7 @@ def build_cell(
     add_models: ModelAdder | None = None,
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
+    locked_joints: Mapping[str, float] | None = None,
 ) -> Cell:
     """Builds the cell of ``scenario``.
 
@@ -92,6 +101,9 @@ def build_cell(
         meshcat: when given, a MeshcatVisualizer (illustration geometry) is added.
         builder: add the cell to this builder instead of building its diagram (the caller then
             builds it; ``Cell.diagram`` is None until then).
+        locked_joints: robot joints (name -> angle, rad) replaced by welds at that angle, e.g.
+            the parked arm for planning, so that the plant's positions are exactly the joints a
+            plan moves.
 
     Returns:
         The cell, with the robot's positions defaulted to ``Cell.default_positions()``.
@@ -105,13 +117,16 @@ def build_cell(
     for uri in [*scenario.directives, scenario.tool_directives]:
         directives = LoadModelDirectives(parser.package_map().ResolveUrl(uri))
         added += ProcessModelDirectives(directives, plant, parser)
+    if locked_joints:
+        _lock_joints(plant, locked_joints)
     if add_models is not None:
         add_models(plant, parser)
     plant.Finalize()
     models = {plant.GetModelInstanceName(m.model_instance): m.model_instance for m in added}
     cell = Cell(diagram=None, plant=plant, scene_graph=scene_graph,
                 scenario=scenario, models=models)
-    plant.SetDefaultPositions(cell.robot, cell.default_positions())
+    q0 = cell.default_positions()
+    plant.SetDefaultPositions(cell.robot, q0)
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
@@ -120,5 +135,22 @@ def build_cell(
     return cell
 
 
-def model_instance(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
-    return plant.GetModelInstanceByName(name)
+def _lock_joints(plant: MultibodyPlant, locked: Mapping[str, float]) -> None:
+    """Replaces revolute joints by welds at the given angles (before Finalize)."""
+    for name, angle in locked.items():
+        joint = plant.GetJointByName(name)
+        for index in plant.GetJointActuatorIndices():
+            if plant.get_joint_actuator(index).joint().index() == joint.index():
+                plant.RemoveJointActuator(plant.get_joint_actuator(index))
+        frame_F, frame_M = joint.frame_on_parent(), joint.frame_on_child()
+        axis = joint.revolute_axis()  # type: ignore[attr-defined]  # a RevoluteJoint here
+        X_FM = RigidTransform(AngleAxis(angle, axis), np.zeros(3))
+        plant.RemoveJoint(joint)
+        plant.WeldFrames(frame_F, frame_M, X_FM)
+
+
+def planning_cell(*, scenario: Scenario) -> Cell:
+    """The continuous cell a plan moves in: the idle arm welded at its parked pose."""
+    idle = "left" if scenario.working_arm == "right" else "right"
+    locked = {f"arm_{idle}_joint_{k}": v for k, v in robot.PARKED_ARM.items()}
+    return build_cell(scenario=scenario, locked_joints=locked)

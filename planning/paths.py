@@ -26,8 +26,10 @@ L, where the whole catenary length hangs and the free end just reaches the cover
   where the face is lower than D/2 + clearance at the grasp, T1 first lifts straight up by the
   least amount that keeps A at least ``clearance_m`` above the covering throughout the turn
   (segment ``pre-lift``); the default clearance is the grasp height itself, so A never dips
-  below where it was at the grasp and the pre-lift is exactly D/2. The turn's waypoints are
-  spaced so that A moves at most one step.
+  below where it was at the grasp and the pre-lift is exactly D/2. On a robot the turn also
+  swings the wrist behind the gripper down (at 90 deg the tool axis is horizontal): the swept
+  radius (``GripperGeometry.swept_radius_m``, the cell passes its wrist's) replaces D/2 there.
+  The turn's waypoints are spaced so that A moves at most one step.
 """
 
 from __future__ import annotations
@@ -87,16 +89,27 @@ class GripperGeometry:
         diameter_m: D, the face's diameter (m), > 0; default the gripper model's
             (``models/gripper/gripper.yaml``, 50 mm, an estimate).
         grasp_gap_m: face-to-strip gap before the grasp (m), >= 0.
+        swept_radius_m: the largest radius, about the gripper's axis, of anything that T1's turn
+            swings down towards the covering (m): the face itself (D/2) and, on a robot, the
+            wrist behind it. None = D/2.
     """
 
     edge_offset_m: float = EDGE_OFFSET_M
     diameter_m: float = field(default_factory=_model_diameter_m)
     grasp_gap_m: float = GRASP_GAP_M
+    swept_radius_m: float | None = None
 
     def __post_init__(self) -> None:
         _finite_at_least("gripper.edge_offset_m", self.edge_offset_m, 0.0)
         _finite_above("gripper.diameter_m", self.diameter_m, 0.0)
         _finite_at_least("gripper.grasp_gap_m", self.grasp_gap_m, 0.0)
+        if self.swept_radius_m is not None:
+            _finite_at_least("gripper.swept_radius_m", self.swept_radius_m,
+                             0.5 * self.diameter_m)
+
+    @property
+    def turn_radius_m(self) -> float:
+        return 0.5 * self.diameter_m if self.swept_radius_m is None else self.swept_radius_m
 
 
 @dataclass(frozen=True)
@@ -215,6 +228,7 @@ def classic_path(
     step_m: float = DEFAULT_STEP_M,
     z_start_m: float = 0.0,
     clearance_m: float = 1e-3,
+    swept_radius_m: float | None = None,
     placement: StripPlacement | None = None,
 ) -> LiftPath:
     """T1: the classic TCP (face centre) turns to alpha = 90 deg about itself, then lifts.
@@ -225,16 +239,20 @@ def classic_path(
         step_m: spacing of the waypoints (m): TCP travel in the lifts, travel of A in the turn.
         z_start_m: height of the face at the grasp (m).
         clearance_m: least height of A above the covering during the turn (m).
+        swept_radius_m: radius that the turn swings down (m), >= D/2; None = D/2. The TCP
+            turns at the height swept_radius + clearance (or the grasp height if higher).
         placement: the strip's pose in the cell; default ``StripPlacement()``.
     """
     placement = placement or StripPlacement()
     L = _finite_above("length_m", length_m, 0.0)
     step = _finite_above("step_m", step_m, 0.0)
     r = 0.5 * _finite_above("diameter_m", diameter_m, 0.0)
+    r_swept = r if swept_radius_m is None else _finite_at_least("swept_radius_m",
+                                                                 swept_radius_m, r)
     _finite_at_least("clearance_m", clearance_m, 0.0)
     if not np.isfinite(z_start_m) or z_start_m < 0.0 or z_start_m >= L:
         raise InputError("z_start_m", f"a height in [0, {L:g}) m", z_start_m)
-    z_turn = max(z_start_m, r + clearance_m)
+    z_turn = max(z_start_m, r_swept + clearance_m)
     z_end = L + r
     if step > z_end - z_turn:
         raise InputError("step_m", f"a step in (0, {z_end - z_turn:g}] m", step)
@@ -307,7 +325,8 @@ def lift_path(
     elif method == "T1":
         clearance = z_start if clearance_m is None else clearance_m
         path = classic_path(length_m=L, diameter_m=gripper.diameter_m, step_m=step_m,
-                            z_start_m=z_start, clearance_m=clearance, placement=placement)
+                            z_start_m=z_start, clearance_m=clearance,
+                            swept_radius_m=gripper.swept_radius_m, placement=placement)
     else:
         raise InputError("method", "'T1' or 'T2'", method)
     meta = {
@@ -322,6 +341,7 @@ def lift_path(
         "edge_offset_m": gripper.edge_offset_m,
         "gripper_diameter_m": gripper.diameter_m,
         "grasp_gap_m": gripper.grasp_gap_m,
+        "swept_radius_m": gripper.turn_radius_m,
         "strip_pose": placement.as_dict(),
         "num_waypoints": len(path),
     }

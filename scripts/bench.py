@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BENCHMARKS = ["bench_catenary.py"]
+BENCHMARKS = ["bench_catenary.py", "bench_planning.py"]
 
 
 def main() -> int:

@@ -10,9 +10,10 @@ from pathlib import Path
 from cell.cli.common import non_negative_float, positive_float
 from cell.cli.scenario_args import add_scenario_arguments, scenario_from_args
 from cell.io import write_text
+from cell.lift_paths import cell_gripper, cell_lift_path
 from cell.scenario import Scenario, save_resolved
 from planning.materials import Material, load_material_file, material
-from planning.paths import DEFAULT_STEP_M, GripperGeometry, LiftPath, lift_path
+from planning.paths import DEFAULT_STEP_M, LiftPath
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -59,20 +60,9 @@ def build_path(args: argparse.Namespace, scenario: Scenario) -> tuple[Material, 
     """
     mat = material(args.material) if args.material is not None \
         else load_material_file(args.material_file)
-    defaults = GripperGeometry()
-    gripper = GripperGeometry(
-        edge_offset_m=defaults.edge_offset_m if args.edge_offset is None else args.edge_offset,
-        diameter_m=defaults.diameter_m if args.gripper_diameter is None else args.gripper_diameter,
-    )
-    path = lift_path(
-        args.method,
-        strip_length_m=mat.length_m if args.length is None else args.length,
-        k=mat.k_covering if args.k is None else args.k,
-        thickness_m=mat.thickness_m,
-        gripper=gripper,
-        step_m=args.step,
-        placement=scenario.strip_placement(),
-    )
+    gripper = cell_gripper(edge_offset_m=args.edge_offset, diameter_m=args.gripper_diameter)
+    path = cell_lift_path(scenario=scenario, material=mat, method=args.method, gripper=gripper,
+                          strip_length_m=args.length, k=args.k, step_m=args.step)
     return mat, path
 
 

@@ -1,0 +1,167 @@
+"""Dense verification of a joint plan: a plan is good only once it passed here.
+
+Checks, each against an independent computation (forward kinematics and the plant's limits):
+
+- the TCP at every waypoint of the path (1 mm apart): position error <= tolerance (1 mm) and
+  orientation error <= tolerance (0.5 deg), max and RMS reported;
+- joint positions, velocities and accelerations within the limits on a dense time grid;
+- the least distance of the robot and tool to the table, and between any unfiltered pair of
+  geometries, at every waypoint: at least ``min_distance_m`` less a 1 mm allowance (the optimiser
+  enforces the full distance at its samples only);
+- with the shortest-time law, the TCP's effective speed at most 1.05 x its limit.
+
+A failed check names the worst waypoint (or time and joint).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cell.ik import waypoint_pose
+from cell.station import Cell
+from planning.joint_plan import ROTATION_ARM_M, JointPlan
+
+DISTANCE_ALLOWANCE_M = 1e-3
+SPEED_ALLOWANCE = 1.05
+
+
+@dataclass
+class Limits:
+    """Joint limits in the plant's position order (rad, rad/s, rad/s^2)."""
+
+    q_lo: np.ndarray
+    q_hi: np.ndarray
+    v_hi: np.ndarray
+    a_hi: np.ndarray
+
+    @classmethod
+    def of(cls, cell: Cell) -> Limits:
+        p = cell.plant
+        return cls(np.array(p.GetPositionLowerLimits()), np.array(p.GetPositionUpperLimits()),
+                   np.array(p.GetVelocityUpperLimits()), np.array(p.GetAccelerationUpperLimits()))
+
+
+def verify_plan(
+    cell: Cell,
+    plan: JointPlan,
+    *,
+    position_tolerance_m: float = 1e-3,
+    orientation_tolerance_deg: float = 0.5,
+    min_distance_m: float = 0.003,
+    max_tcp_speed_m_per_s: float | None = None,
+    limits: Limits | None = None,
+    dt_s: float = 0.002,
+) -> dict:
+    """Verifies ``plan`` densely; returns the report (``report["passed"]`` says if it passed).
+
+    Args:
+        cell: the planning cell the plan was made in.
+        plan: the plan.
+        position_tolerance_m, orientation_tolerance_deg: TCP tolerances at every waypoint.
+        min_distance_m: the least distance the plan was made for (m).
+        max_tcp_speed_m_per_s: check the TCP's speed against this (None: do not).
+        limits: joint limits to check against (default: the plant's).
+        dt_s: the dense time grid's step (s).
+    """
+    limits = limits or Limits.of(cell)
+    plant = cell.plant
+    root = cell.diagram.CreateDefaultContext()
+    ctx = plant.GetMyMutableContextFromRoot(root)
+    sg_ctx = cell.scene_graph.GetMyContextFromRoot(root)
+    frame = cell.tcp_frame(plan.tcp)
+    table = cell.models["table"]
+    failures: list[str] = []
+
+    # 1. The TCP at every waypoint.
+    t_wp = plan.waypoint_times()
+    n = len(t_wp)
+    pos_err, ori_err = np.empty(n), np.empty(n)
+    d_table, d_any = np.empty(n), np.empty(n)
+    for i, row in enumerate(plan.waypoints.itertuples()):
+        plant.SetPositions(ctx, plan.derivative(float(t_wp[i])))
+        X = frame.CalcPoseInWorld(ctx)
+        X_d = waypoint_pose(row)
+        pos_err[i] = np.linalg.norm(np.asarray(X.translation()) - np.asarray(X_d.translation()))
+        ori_err[i] = X.rotation().InvertAndCompose(X_d.rotation()).ToAngleAxis().angle()
+        query: Any = cell.scene_graph.get_query_output_port().Eval(sg_ctx)
+        inspector = query.inspector()
+        pairs = query.ComputeSignedDistancePairwiseClosestPoints(0.1)
+        d_any[i] = min([0.1, *(p.distance for p in pairs)])
+        d_table[i] = min([0.1, *(
+            p.distance for p in pairs
+            if table in (plant.GetBodyFromFrameId(inspector.GetFrameId(p.id_A)).model_instance(),
+                         plant.GetBodyFromFrameId(inspector.GetFrameId(p.id_B)).model_instance())
+        )])
+    ori_deg = np.rad2deg(ori_err)
+    worst_pos, worst_ori = int(np.argmax(pos_err)), int(np.argmax(ori_deg))
+    if pos_err[worst_pos] > position_tolerance_m:
+        failures.append(f"TCP position error {pos_err[worst_pos] * 1e3:.3f} mm > "
+                        f"{position_tolerance_m * 1e3:g} mm at waypoint {worst_pos}")
+    if ori_deg[worst_ori] > orientation_tolerance_deg:
+        failures.append(f"TCP orientation error {ori_deg[worst_ori]:.3f} deg > "
+                        f"{orientation_tolerance_deg:g} deg at waypoint {worst_ori}")
+    worst_d = int(np.argmin(d_any))
+    if d_any[worst_d] < min_distance_m - DISTANCE_ALLOWANCE_M:
+        failures.append(f"distance {d_any[worst_d] * 1e3:.2f} mm < "
+                        f"{(min_distance_m - DISTANCE_ALLOWANCE_M) * 1e3:g} mm at waypoint "
+                        f"{worst_d}")
+
+    # 2. Joint limits on a dense time grid.
+    T = plan.duration_s
+    t = np.append(np.arange(0.0, T, dt_s), T)
+    q = plan.sample(t, 0)
+    v = plan.sample(t, 1)
+    a = plan.sample(t, 2)
+    names = plan.joint_names
+    joint_report = {}
+    for label, values, lo, hi in (
+        ("position", q, limits.q_lo, limits.q_hi),
+        ("velocity", v, -limits.v_hi, limits.v_hi),
+        ("acceleration", a, -limits.a_hi, limits.a_hi),
+    ):
+        excess = np.maximum(values - hi, lo - values)  # > 0 where a limit is broken
+        k, j = np.unravel_index(np.argmax(excess), excess.shape)
+        ratio = np.max(np.abs(values) / np.maximum(np.abs(np.where(values >= 0, hi, lo)), 1e-12))
+        joint_report[label] = {"max_ratio_to_limit": float(ratio), "worst_joint": names[j],
+                               "worst_time_s": float(t[k])}
+        if excess[k, j] > 1e-6 * max(1.0, abs(hi[j])):
+            failures.append(f"joint {label} limit broken by {names[j]} at t = {t[k]:.3f} s "
+                            f"({values[k, j]:.4f} outside [{lo[j]:.4f}, {hi[j]:.4f}])")
+
+    # 3. The TCP's effective speed (finite differences on the waypoints).
+    p_wp = plan.waypoints[["x_m", "y_m", "z_m"]].to_numpy()
+    q_wp = plan.waypoints[["qw", "qx", "qy", "qz"]].to_numpy()
+    dtheta = 2.0 * np.arccos(np.clip(np.abs(np.sum(q_wp[1:] * q_wp[:-1], axis=1)), 0.0, 1.0))
+    travel = np.linalg.norm(np.diff(p_wp, axis=0), axis=1) + ROTATION_ARM_M * dtheta
+    dt_wp = np.diff(t_wp)
+    speed = np.where(dt_wp > 0, travel / np.maximum(dt_wp, 1e-12), 0.0)
+    v_tcp = float(np.max(speed)) if len(speed) else 0.0
+    if max_tcp_speed_m_per_s is not None and v_tcp > SPEED_ALLOWANCE * max_tcp_speed_m_per_s:
+        fastest = int(np.argmax(speed))
+        failures.append(f"TCP speed {v_tcp:.4f} m/s > {SPEED_ALLOWANCE:g} x "
+                        f"{max_tcp_speed_m_per_s:g} m/s at waypoint {fastest}")
+
+    return {
+        "passed": not failures,
+        "failures": failures,
+        "num_waypoints": n,
+        "duration_s": T,
+        "position_error_mm": {"max": float(pos_err.max() * 1e3),
+                              "rms": float(np.sqrt(np.mean(pos_err**2)) * 1e3),
+                              "worst_waypoint": worst_pos},
+        "orientation_error_deg": {"max": float(ori_deg.max()),
+                                  "rms": float(np.sqrt(np.mean(ori_deg**2))),
+                                  "worst_waypoint": worst_ori},
+        "min_distance_to_table_mm": float(d_table.min() * 1e3),
+        "min_distance_mm": float(d_any.min() * 1e3),
+        "min_distance_waypoint": worst_d,
+        "joint_limits": joint_report,
+        "max_tcp_speed_m_per_s": v_tcp,
+        "dense_grid_step_s": dt_s,
+        "tolerances": {"position_mm": position_tolerance_m * 1e3,
+                       "orientation_deg": orientation_tolerance_deg,
+                       "min_distance_mm": min_distance_m * 1e3},
+    }
