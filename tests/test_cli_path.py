@@ -39,14 +39,14 @@ def test_path_json_to_file(tmp_path):
 
 
 def test_path_csv_stdout_with_overrides():
-    r = dexlift("path", "--material", "1", "--method", "T1", "--length", "0.8", "--k", "0.5",
+    r = dexlift("path", "--material", "1", "--method", "T1", "--length", "0.65", "--k", "0.5",
                 "--step", "0.002")
     assert r.returncode == 0, r.stderr
     wp = pd.read_csv(io.StringIO(r.stdout))
     assert list(wp.columns[1:]) == REQUIRED_COLUMNS
     assert wp.alpha_deg.iloc[-1] == pytest.approx(90.0)
-    # A ends at the catenary length 0.8 - C - D above the covering.
-    assert wp.z_strip_m.iloc[-1] - 0.025 == pytest.approx(0.8 - 0.055, abs=1e-8)
+    # A ends at the catenary length 0.65 - C - D above the covering.
+    assert wp.z_strip_m.iloc[-1] - 0.025 == pytest.approx(0.65 - 0.055, abs=1e-8)
 
 
 def test_path_material_file(tmp_path):
