@@ -21,7 +21,12 @@ from pydrake.multibody.parsing import (
     Parser,
     ProcessModelDirectives,
 )
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    AddMultibodyPlantSceneGraph,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
 from pydrake.multibody.tree import Frame, ModelInstanceIndex
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
@@ -29,7 +34,8 @@ from cell import robot
 from cell.packages import make_parser
 from cell.scenario import Scenario
 
-ModelAdder = Callable[[MultibodyPlant, Parser], None]
+ModelAdder = Callable[[MultibodyPlant, SceneGraph, Parser], None]
+"""Adds models to the cell before Finalize: called with (plant, scene_graph, parser)."""
 
 
 @dataclass
@@ -90,27 +96,33 @@ def build_cell(
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
     locked_joints: Mapping[str, float] | None = None,
+    plant_config: MultibodyPlantConfig | None = None,
 ) -> Cell:
     """Builds the cell of ``scenario``.
 
     Args:
         scenario: what to build (directives, working arm, gripper).
         time_step_s: 0 for a continuous plant (planning), > 0 for a discrete one (simulation).
-        add_models: called with (plant, parser) before ``Finalize`` to add more models, e.g. the
-            strip.
+        add_models: called with (plant, scene_graph, parser) before ``Finalize`` to add more
+            models, e.g. the strip.
         meshcat: when given, a MeshcatVisualizer (illustration geometry) is added.
         builder: add the cell to this builder instead of building its diagram (the caller then
             builds it; ``Cell.diagram`` is None until then).
         locked_joints: robot joints (name -> angle, rad) replaced by welds at that angle, e.g.
             the parked arm for planning, so that the plant's positions are exactly the joints a
             plan moves.
+        plant_config: the plant's configuration (discrete contact approximation etc.); its
+            time step replaces ``time_step_s``.
 
     Returns:
         The cell, with the robot's positions defaulted to ``Cell.default_positions()``.
     """
     own_builder = builder is None
     builder = builder or DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step_s)
+    if plant_config is None:
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step_s)
+    else:
+        plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     plant.set_name("plant")
     parser = make_parser(plant)
     added = []
@@ -120,7 +132,7 @@ def build_cell(
     if locked_joints:
         _lock_joints(plant, locked_joints)
     if add_models is not None:
-        add_models(plant, parser)
+        add_models(plant, scene_graph, parser)
     plant.Finalize()
     models = {plant.GetModelInstanceName(m.model_instance): m.model_instance for m in added}
     cell = Cell(diagram=None, plant=plant, scene_graph=scene_graph,
@@ -149,8 +161,12 @@ def _lock_joints(plant: MultibodyPlant, locked: Mapping[str, float]) -> None:
         plant.WeldFrames(frame_F, frame_M, X_FM)
 
 
+def idle_arm_locks(scenario: Scenario) -> dict[str, float]:
+    """The idle arm's joints at their parked angles (rad), to weld them."""
+    idle = "left" if scenario.working_arm == "right" else "right"
+    return {f"arm_{idle}_joint_{k}": v for k, v in robot.PARKED_ARM.items()}
+
+
 def planning_cell(*, scenario: Scenario) -> Cell:
     """The continuous cell a plan moves in: the idle arm welded at its parked pose."""
-    idle = "left" if scenario.working_arm == "right" else "right"
-    locked = {f"arm_{idle}_joint_{k}": v for k, v in robot.PARKED_ARM.items()}
-    return build_cell(scenario=scenario, locked_joints=locked)
+    return build_cell(scenario=scenario, locked_joints=idle_arm_locks(scenario))

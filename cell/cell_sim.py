@@ -1,0 +1,241 @@
+"""The lift simulated in the cell: the robot follows its planned joint trajectory.
+
+One plant, built by ``cell.station.build_cell`` from the scenario's directives (robot, Nano17,
+gripper G1/G2 by method, table) plus the discretised strip (``cell.strip``) through the
+builder's ``add_models`` hook: the same models the planner used. The robot's torso and working
+arm are PD-driven along the verified plan of ``planning.lift_plan`` (``cell.robot_carrier``), the
+idle arm welded at its parked pose; the air forces (``cell.pneumatic``), the Nano17 reading
+(``cell.ft_sensor``) and the samples are those of ``cell.lift_sim``.
+
+Stages: the robot waits at the grasp configuration (``settle_s``), the air is switched on
+(``grasp`` stage, ``grasp_s``), the plan runs (``lift``), and the end configuration is held
+(``hold``, ``hold_s``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.geometry import Meshcat
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.framework import DiagramBuilder
+
+from cell.lift_sim import (
+    METHODS,
+    LiftResult,
+    TcpSchedule,
+    _wire_and_run,
+)
+from cell.pneumatic import CALIBRATED_SUCTION_SCALE, PneumaticConstants
+from cell.robot_carrier import (
+    RobotTiming,
+    actuator_joint_names,
+    desired_state_trajectory,
+    set_robot_gains,
+)
+from cell.scenario import Scenario
+from cell.station import build_cell, idle_arm_locks
+from cell.strip import add_strip, set_friction
+from planning.errors import InputError
+from planning.joint_plan import JointPlan, PlanningError
+from planning.materials import Material
+from planning.paths import LiftPath
+
+SETTLE_S = 0.2
+"""Time at the grasp pose before the air is switched on (s); the sensor is tared just before."""
+
+COVERING_STIFFNESS_N_PER_M = 1e6
+
+
+def schedule_from_plan(plan: JointPlan, path: LiftPath, timing: RobotTiming) -> TcpSchedule:
+    """The TCP schedule (in S) that the robot's plan realises: waypoint i at its plan time."""
+    wp = path.waypoints
+    t_wp = timing.t_lift_start_s + plan.waypoint_times()
+    t = np.concatenate([[0.0], t_wp, [timing.t_end_s]])
+    x = wp["x_strip_m"].to_numpy(float)
+    z = wp["z_strip_m"].to_numpy(float)
+    a = np.deg2rad(wp["alpha_deg"].to_numpy(float))
+    x, z, a = (np.concatenate([[v[0]], v, [v[-1]]]) for v in (x, z, a))
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    return TcpSchedule(t_s=t[keep], x_S_m=x[keep], z_S_m=z[keep], alpha_rad=a[keep],
+                       tcp=path.tcp, t_air_on_s=timing.t_air_on_s,
+                       t_lift_start_s=timing.t_lift_start_s, t_lift_end_s=timing.t_lift_end_s,
+                       t_end_s=timing.t_end_s)
+
+
+def _strip_adder(material: Material, X_WS, num_links: int, added: dict, *, drive: bool):
+    """The ``add_models`` hook of the simulated cell: the strip, the materials' friction on the
+    covering and on the tool, and (``drive``) the robot's PD gains."""
+
+    def add_models(plant, scene_graph, parser) -> None:
+        strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links)
+        table = plant.GetModelInstanceByName("table")
+        set_friction(plant, scene_graph, plant.GetBodyByName("table", table),
+                     strip.friction.mu_covering, point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+        gripper = plant.GetModelInstanceByName("gripper")
+        nano = plant.GetModelInstanceByName("nano17")
+        for body in (plant.GetBodyByName("gripper_body", gripper),
+                     plant.GetBodyByName("nano17_mount", nano),
+                     plant.GetBodyByName("nano17_tool", nano)):
+            set_friction(plant, scene_graph, body, strip.friction.mu_gripper,
+                         point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+        if drive:
+            set_robot_gains(plant, plant.GetModelInstanceByName("sda10f"))
+        added["strip"] = strip
+
+    return add_models
+
+
+def _sim_cell(sc: Scenario, *, material: Material, X_WS, num_links: int, time_step_s: float,
+              contact_approximation: str, added: dict, meshcat=None, drive: bool = True):
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(time_step=time_step_s, contact_model="point",
+                                  discrete_contact_approximation=contact_approximation,
+                                  use_sampled_output_ports=True)
+    cell = build_cell(scenario=sc, builder=builder,
+                      add_models=_strip_adder(material, X_WS, num_links, added, drive=drive),
+                      locked_joints=idle_arm_locks(sc), plant_config=config, meshcat=meshcat)
+    return builder, cell
+
+
+def simulate_cell_lift(
+    *,
+    scenario: Scenario,
+    material: Material,
+    method: str,
+    pressure_kpa: float,
+    seed: int | None = None,
+    plan: tuple[JointPlan, LiftPath] | None = None,
+    num_links: int | None = None,
+    time_step_s: float | None = None,
+    grasp_s: float | None = None,
+    hold_s: float | None = None,
+    sample_rate_hz: float | None = None,
+    constants: PneumaticConstants | None = None,
+    contact_approximation: str = "lagged",
+    stop_when_dropped: bool = False,
+    compensate_payload: bool = False,
+) -> LiftResult:
+    """Simulates method A-D in the scenario's cell with the robot following its plan.
+
+    Args:
+        scenario: the cell; its ``gripper`` is replaced by the method's (A/C: G1, B/D: G2).
+        material: the strip's material.
+        method: ``"A"`` ... ``"D"``.
+        pressure_kpa: gauge supply pressure (kPa).
+        seed: the vibration's seed (default the scenario's).
+        plan: a verified (JointPlan, LiftPath) of the method's trajectory; default: planned now.
+        num_links, time_step_s, grasp_s, hold_s, sample_rate_hz: default the scenario's
+            ``simulation`` settings.
+        constants: air-force constants (default: the calibrated ones).
+        contact_approximation: ``"lagged"`` or ``"similar"``.
+        stop_when_dropped: end early once the strip is dropped.
+        compensate_payload: subtract the gripper's own weight as a payload.
+
+    Raises:
+        InputError: an unknown method or a bad pressure.
+        PlanningError: no verified plan for the method's trajectory.
+        SimulationDivergedError: the simulation blew up.
+    """
+    if method not in METHODS:
+        raise InputError("method", "one of A, B, C, D", method)
+    if not np.isfinite(pressure_kpa) or pressure_kpa < 0:
+        raise InputError("pressure_kpa", "a finite number >= 0 (kPa, gauge)", pressure_kpa)
+    trajectory, gripper_name = METHODS[method]
+    sim = scenario.simulation
+    sc = dataclasses.replace(scenario, gripper=gripper_name.upper())
+    seed = sc.random_seed if seed is None else seed
+    num_links = sim.num_links if num_links is None else num_links
+    time_step_s = sim.time_step_s if time_step_s is None else time_step_s
+    grasp_s = sim.grasp_s if grasp_s is None else grasp_s
+    hold_s = sim.hold_s if hold_s is None else hold_s
+    sample_rate_hz = sim.sensor_rate_hz if sample_rate_hz is None else sample_rate_hz
+    if constants is None:
+        scale = CALIBRATED_SUCTION_SCALE
+        constants = PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+
+    if plan is None:
+        from planning.lift_plan import plan_and_verify
+
+        planned = plan_and_verify(scenario=sc, material=material, method=trajectory)
+        if not planned.passed or planned.plan is None:
+            raise PlanningError(f"no verified plan for {trajectory}: "
+                                + "; ".join(planned.report.get("failures", [])), planned.report)
+        plan = (planned.plan, planned.path)
+    joint_plan, path = plan
+
+    placement = sc.strip_placement()
+    X_WS = RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)
+    added: dict = {}
+    result_cell = _sim_cell(sc, material=material, X_WS=X_WS, num_links=num_links,
+                            time_step_s=time_step_s, contact_approximation=contact_approximation,
+                            added=added)
+    builder, cell = result_cell
+    plant = cell.plant
+    strip = added["strip"]
+    gripper_body = plant.GetBodyByName("gripper_body", cell.models["gripper"])
+    ctx0 = plant.CreateDefaultContext()
+    X_GTc = plant.CalcRelativeTransform(ctx0, gripper_body.body_frame(), cell.tcp_frame("classic"))
+    timing = RobotTiming(t_air_on_s=SETTLE_S, t_lift_start_s=SETTLE_S + grasp_s,
+                         t_lift_end_s=SETTLE_S + grasp_s + joint_plan.duration_s,
+                         t_end_s=SETTLE_S + grasp_s + joint_plan.duration_s + hold_s)
+    schedule = schedule_from_plan(joint_plan, path, timing)
+    q_des = desired_state_trajectory(joint_plan, actuator_joint_names(plant, cell.robot), timing)
+    n_act = len(plant.GetJointActuatorIndices(cell.robot))
+    result = _wire_and_run(
+        builder=builder, plant=plant, scene_graph=cell.scene_graph, strip=strip,
+        material=material, method=method, pressure_kpa=pressure_kpa, seed=seed,
+        gripper_name=gripper_name, gripper_body=gripper_body, nano=cell.models["nano17"],
+        tcp_frame=cell.tcp_frame(sc.tcp_for(trajectory)), X_GTc=X_GTc, schedule=schedule,
+        q_des=q_des, carrier_instance=cell.robot, feedforward=np.zeros(n_act),
+        constants=constants, sample_rate_hz=sample_rate_hz, stop_when_dropped=stop_when_dropped,
+        compensate_payload=compensate_payload, sensor_spec=None,
+        meta={"material": material.label, "material_number": material.number,
+              "method": method, "pressure_kpa": pressure_kpa, "seed": seed,
+              "num_links": num_links, "time_step_s": time_step_s,
+              "suction_scale": constants.suction_scale, "tcp": path.tcp,
+              "gripper": gripper_name, "trajectory": trajectory, "carrier": "robot",
+              "plan_duration_s": joint_plan.duration_s, "gripper_version": sc.gripper,
+              "scenario": sc},
+        ctx0=ctx0)
+    # The recording starts at the tare, right before the air is switched on, as in the paper
+    # (the robot's first 0.2 s, while its PD settles at the grasp pose, are not part of it).
+    keep = (result.samples["t_s"] >= SETTLE_S - 1.0 / sample_rate_hz - 1e-9).to_numpy()
+    result.samples = result.samples[keep].reset_index(drop=True)
+    if result.positions is not None:
+        result.positions = result.positions[keep]
+    return result
+
+
+def replay_html(result: LiftResult, *, material: Material, fps: float = 20.0,
+                arrow_m_per_N: float = 0.1) -> str:
+    """A MeshCat HTML replay of a cell simulation: robot, sensor, gripper, table and strip, with
+    the Nano17's force drawn as an arrow at the sensor's tool face (``arrow_m_per_N``)."""
+    from cell.replay import ForceArrow, record_joint_replay
+
+    sc: Scenario = result.meta["scenario"]
+    placement = sc.strip_placement()
+    X_WS = RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)
+    meshcat = Meshcat()
+    builder, cell = _sim_cell(sc, material=material, X_WS=X_WS,
+                              num_links=result.meta["num_links"],
+                              time_step_s=result.meta["time_step_s"],
+                              contact_approximation="lagged", added={}, meshcat=meshcat,
+                              drive=False)
+    cell.diagram = builder.Build()
+    plant = cell.plant
+    ctx = plant.CreateDefaultContext()
+    tool = plant.GetBodyByName("nano17_tool", cell.models["nano17"])
+    samples = result.samples
+    assert result.positions is not None
+    F_S = samples[["Fx_N", "Fy_N", "Fz_N"]].to_numpy()
+    F_W = np.empty_like(F_S)
+    for k, q in enumerate(result.positions):
+        plant.SetPositions(ctx, q)
+        F_W[k] = plant.EvalBodyPoseInWorld(ctx, tool).rotation().multiply(F_S[k])
+    arrow = ForceArrow(frame_name="nano17_tool", times_s=samples["t_s"].to_numpy(),
+                       forces_W=F_W, scale_m_per_N=arrow_m_per_N, model_instance="nano17")
+    return record_joint_replay(cell, meshcat=meshcat, times_s=samples["t_s"].to_numpy(),
+                               positions=result.positions, force_arrow=arrow, fps=fps)

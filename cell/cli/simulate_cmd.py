@@ -1,0 +1,150 @@
+"""``dexlift simulate`` and ``dexlift compare``: the lift simulated in the cell (methods A-D)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from cell.cli.common import EXIT_OK, non_negative_float
+from cell.cli.scenario_args import add_scenario_arguments, scenario_from_args
+from cell.io import write_text, write_with
+from cell.scenario import save_resolved
+from planning.errors import InputError
+
+METHODS = ["A", "B", "C", "D"]
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2, got {text!r}") from None
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2, got {text!r}")
+    return value
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--material", type=int, choices=[1, 2, 3, 4], required=True)
+    p.add_argument("--pressure", type=non_negative_float, default=None, metavar="KPA",
+                   help="supply pressure, kPa gauge (default: the scenario's)")
+    p.add_argument("--seed", type=int, default=None, help="vibration seed (default: scenario's)")
+    p.add_argument("--links", type=_positive_int, default=None, metavar="N",
+                   help="strip links (default: the scenario's)")
+    p.add_argument("--hold", type=non_negative_float, default=None, metavar="S",
+                   help="hold stage, s (default: the scenario's)")
+    p.add_argument("--no-payload-compensation", action="store_true",
+                   help="keep the gripper's own weight in the reading (default: compensated)")
+    add_scenario_arguments(p)
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "simulate", help="simulate one lift (method A-D) and record the Nano17",
+        description="The robot follows its verified plan of T1 (A, B) or T2 (C, D) with gripper "
+                    "G1 (A, C) or G2 (B, D) while the strip is simulated; writes a row per "
+                    "sensor sample. Exit 0 whether or not the strip was held; 2 on bad input.")
+    p.add_argument("--method", choices=METHODS, required=True)
+    _common(p)
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE",
+                   help="run.csv or run.parquet")
+    p.add_argument("--html", type=Path, metavar="FILE", help="also a MeshCat replay")
+    p.set_defaults(run=run_simulate)
+
+    c = subparsers.add_parser(
+        "compare", help="methods A-D for a material: Fig. 15-style plot and force table",
+        description="Simulates methods A-D (two at a time) at one pressure and writes "
+                    "fig15_forces.png, forces.csv (peak and hold-stage forces) and each run.")
+    _common(c)
+    c.add_argument("-o", "--output-dir", type=Path, required=True, metavar="DIR")
+    c.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
+    c.add_argument("--html", action="store_true", help="also a MeshCat replay of each run")
+    c.set_defaults(run=run_compare)
+
+
+def run_one(scenario, material_number: int, method: str, pressure: float, seed, links, hold,
+            compensate: bool, html: Path | None = None):
+    """Simulates one method; returns (summary, samples, meta); writes the replay if asked."""
+    from cell.cell_sim import replay_html, simulate_cell_lift
+    from planning.materials import material
+
+    mat = material(material_number)
+    result = simulate_cell_lift(scenario=scenario, material=mat, method=method,
+                                pressure_kpa=pressure, seed=seed, num_links=links, hold_s=hold,
+                                compensate_payload=compensate)
+    if html is not None:
+        write_text(html, replay_html(result, material=mat))
+    meta = {k: v for k, v in result.meta.items() if k != "scenario"}
+    return result.summary, result.samples, meta
+
+
+def _write_table(df, target: Path) -> None:
+    if target.suffix == ".parquet":
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            raise InputError("-o", "a .csv file (writing .parquet needs pyarrow installed)",
+                             str(target)) from None
+        write_with(target, lambda tmp: df.to_parquet(tmp, index=False))
+    else:
+        write_with(target, lambda tmp: df.to_csv(tmp, index=False, float_format="%.6g"))
+
+
+def _summary_line(method: str, summary: dict) -> str:
+    state = "held" if summary["held"] else f"dropped at {summary['t_drop_s']:.2f} s"
+    return (f"method {method}: {state}; peak |F| {summary['peak_F_N']:.3f} N; slip of the "
+            f"lying part {summary['slip_m'] * 1e3:.1f} mm")
+
+
+def run_simulate(args: argparse.Namespace) -> int:
+    if args.output.suffix not in (".csv", ".parquet"):
+        raise InputError("-o", "a file ending in .csv or .parquet", str(args.output))
+    scenario = scenario_from_args(args)
+    pressure = scenario.simulation.pressure_kpa if args.pressure is None else args.pressure
+    summary, samples, meta = run_one(scenario, args.material, args.method, pressure, args.seed,
+                                     args.links, args.hold, not args.no_payload_compensation,
+                                     args.html)
+    _write_table(samples, args.output)
+    save_resolved(scenario, args.output)
+    write_text(args.output.with_name(args.output.name + ".summary.json"),
+               json.dumps({"summary": summary, "meta": meta}, indent=1, default=str) + "\n")
+    print(_summary_line(args.method, summary))
+    return EXIT_OK
+
+
+def run_compare(args: argparse.Namespace) -> int:
+    from cell.force_plots import fig15_force_profiles, force_table
+    from planning.materials import material
+
+    scenario = scenario_from_args(args)
+    pressure = scenario.simulation.pressure_kpa if args.pressure is None else args.pressure
+    if args.workers < 1:
+        raise InputError("--workers", "an integer >= 1", args.workers)
+    out: Path = args.output_dir
+    jobs = {}
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for m in METHODS:
+            html = out / f"replay_method_{m}.html" if args.html else None
+            jobs[m] = pool.submit(run_one, scenario, args.material, m, pressure, args.seed,
+                                  args.links, args.hold, not args.no_payload_compensation, html)
+        results = {m: f.result() for m, f in jobs.items()}
+    runs = {m: r[1] for m, r in results.items()}
+    summaries = {m: r[0] for m, r in results.items()}
+    for m, df in runs.items():
+        _write_table(df, out / f"run_method_{m}.csv")
+    table = force_table(runs, summaries)
+    table.insert(0, "pressure_kpa", pressure)
+    table.insert(0, "material", args.material)
+    _write_table(table, out / "forces.csv")
+    mat = material(args.material)
+    fig = fig15_force_profiles(runs, title=f"Total force at the Nano17, {mat.label}, "
+                               f"{pressure:g} kPa (simulated; cf. paper Fig. 15)")
+    write_with(out / "fig15_forces.png", lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    save_resolved(scenario, out / "forces.csv")
+    for m in METHODS:
+        print(_summary_line(m, summaries[m]))
+    print(f"wrote {out / 'fig15_forces.png'}, {out / 'forces.csv'}", file=sys.stderr)
+    return EXIT_OK

@@ -1,0 +1,719 @@
+"""Simulation of the lift: the strip on the table, the gripper on a carrier, the Nano17 reading.
+
+``simulate_lift(material=..., method=..., pressure_kpa=..., seed=...)`` builds a discrete
+MultibodyPlant (point contact, SAP with the ``lagged`` approximation, 1 ms step) holding
+
+- the table (``models/table/table.sdf``) welded to the world, its covering given the
+  friction that pairs with the strip to the material's k (``cell.strip.friction_split``);
+- the strip (``cell.strip``) lying at a ``StripPlacement``;
+- a carrier, the Nano17 (``models/nano17``) welded to the carrier's flange and the gripper
+  (``models/gripper/g1.sdf`` or ``g2.sdf``) welded to the sensor's tool face, so the sensing
+  weld reads what it would on a robot flange;
+- the air forces (``cell.pneumatic.PneumaticGripper``) and the sensor (``cell.ft_sensor``).
+
+Carrier. Anything satisfying the ``Carrier`` protocol: it adds its bodies, returns the flange
+frame, and turns the TCP schedule into a desired-position trajectory of its PD-controlled
+actuators (Drake's implicit PD; the desired-state port is fed [q_d; qdot_d]). The default
+``PlanarCarrier`` is kinematic: prismatic x_S, prismatic z_S and a revolute about y_S with
+high implicit gains and gravity feed-forward, following the TCP path quasi-statically. A
+robot (the SDA10F with a joint trajectory from the planner) can replace it by implementing
+the same three methods.
+
+Stages and timing (assumptions): the carrier holds the grasp pose (face 5 mm above the
+strip); the sensor is tared at the last sample before the air is switched on at
+``settle_s``; the ``grasp`` stage lasts ``grasp_s`` after that; the ``lift`` follows the
+path's waypoints, each segment (``pre-lift``, ``reorient``, ``lift``, ``align``) timed
+with a smooth (raised-cosine ramps of ``ramp_s``) speed profile whose cruise speed is
+``tcp_speed_m_per_s`` for the TCP, or for the face edge (R x turn rate) where the gripper
+turns; ``hold`` keeps the end pose for ``hold_s``. The carrier's trajectory is a C2 cubic
+spline through the timed waypoints (no velocity jumps, so no inertial spikes in the reading).
+
+"held": at least one link centre inside the face footprint (|s| < D/2) within
+``HELD_GAP_M`` of the grid face. The lift succeeds when the strip is held at the end.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal, Protocol
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import (
+    FixedOffsetFrame,
+    Frame,
+    ModelInstanceIndex,
+    PdControllerGains,
+    PrismaticJoint,
+    RevoluteJoint,
+    RigidBody,
+    RotationalInertia,
+    SpatialInertia,
+)
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Context, DiagramBuilder, EventStatus
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    TrajectorySource,
+    VectorLogSink,
+    ZeroOrderHold,
+)
+from pydrake.trajectories import PiecewisePolynomial
+
+from cell.ft_sensor import (
+    DEFAULT_RATE_HZ,
+    Nano17Sensor,
+    Nano17Spec,
+    payload_wrench,
+    quantise,
+)
+from cell.pneumatic import PneumaticConstants, PneumaticGripper
+from cell.strip import Strip, add_strip, set_friction
+from models import PACKAGE_XML
+from planning.geometry import StripPlacement
+from planning.materials import GRAVITY_M_PER_S2, Material
+from planning.paths import LiftPath, lift_path
+
+FloatArray = NDArray[np.float64]
+MethodName = Literal["A", "B", "C", "D"]
+
+METHODS: dict[str, tuple[str, str]] = {"A": ("T1", "g1"), "B": ("T1", "g2"),
+                                       "C": ("T2", "g1"), "D": ("T2", "g2")}
+"""Method -> (trajectory, gripper) (paper Sec. III)."""
+
+TIME_STEP_S = 1e-3
+TABLE_TOP_Z_M = 0.803
+"""Height of the covering's top above the table model's origin (models/table/README.md). The
+table is welded under the strip, centred on the strip's middle, with its covering top at the
+placement's z (the cell's scenario may place it elsewhere: the strip must lie on it)."""
+DEFAULT_TCP_SPEED_M_PER_S = 0.05
+HELD_GAP_M = 2e-3
+COVERING_STIFFNESS_N_PER_M = 1e6
+DIVERGENCE_SPEED_M_PER_S = 50.0
+"""Any strip or carrier generalized velocity beyond this (m/s or rad/s) counts as a blow-up."""
+
+
+class SimulationDivergedError(RuntimeError):
+    """The simulation produced non-finite or exploding states."""
+
+
+@dataclass(frozen=True)
+class TcpSchedule:
+    """The TCP path in S, timed.
+
+    Attributes:
+        t_s: knot times (s), strictly increasing.
+        x_S_m, z_S_m, alpha_rad: TCP position in S and gripper angle at the knots.
+        tcp: ``"classic"`` or ``"shifted"`` (the gripper frame the path is for).
+        t_air_on_s, t_lift_start_s, t_lift_end_s, t_end_s: stage boundaries (s).
+    """
+
+    t_s: FloatArray
+    x_S_m: FloatArray
+    z_S_m: FloatArray
+    alpha_rad: FloatArray
+    tcp: str
+    t_air_on_s: float
+    t_lift_start_s: float
+    t_lift_end_s: float
+    t_end_s: float
+
+    def X_ST(self, i: int) -> RigidTransform:
+        a = float(self.alpha_rad[i])
+        return RigidTransform(RotationMatrix.MakeYRotation(np.pi - a),
+                              [float(self.x_S_m[i]), 0.0, float(self.z_S_m[i])])
+
+    def stage(self, t: FloatArray) -> NDArray[np.object_]:
+        return np.where(t < self.t_lift_start_s, "grasp",
+                        np.where(t < self.t_lift_end_s, "lift", "hold")).astype(object)
+
+
+@dataclass(frozen=True)
+class CarrierHandles:
+    model_instance: ModelInstanceIndex
+    flange: Frame
+
+
+class Carrier(Protocol):
+    """What carries the Nano17 + gripper (see the module docstring)."""
+
+    def add_to_plant(self, plant: MultibodyPlant, X_WS: RigidTransform) -> CarrierHandles:
+        """Adds the carrier (before Finalize); returns its instance and flange frame (the
+        Nano17's ``nano17_mount`` is welded to it with the identity pose)."""
+        ...
+
+    def desired_positions(self, plant: MultibodyPlant, handles: CarrierHandles,
+                          schedule: TcpSchedule, X_FT: RigidTransform) -> PiecewisePolynomial:
+        """Desired positions of the instance's actuators (actuator order) over time, for the
+        TCP frame T (flange-to-TCP pose ``X_FT``) to follow ``schedule`` in S."""
+        ...
+
+    def feedforward(self, plant: MultibodyPlant, handles: CarrierHandles) -> FloatArray:
+        """Constant actuation added to the PD (e.g. gravity), actuator order."""
+        ...
+
+
+@dataclass(frozen=True)
+class PlanarCarrier:
+    """A kinematic planar carrier in S's x-z plane: x_S, z_S prismatic, then about y_S.
+
+    Attributes:
+        kp_lin_N_per_m, kd_lin_Ns_per_m: PD gains of the prismatic axes.
+        kp_rot_Nm_per_rad, kd_rot_Nms_per_rad: PD gains of the revolute axis.
+        payload_kg: mass beyond the carrier (Nano17 + gripper) for the gravity feed-forward.
+    """
+
+    kp_lin_N_per_m: float = 2.0e5
+    kd_lin_Ns_per_m: float = 1.0e3
+    kp_rot_Nm_per_rad: float = 200.0
+    kd_rot_Nms_per_rad: float = 1.0
+    link_mass_kg: float = 0.5
+    payload_kg: float = 0.0
+
+    def add_to_plant(self, plant: MultibodyPlant, X_WS: RigidTransform) -> CarrierHandles:
+        inst = plant.AddModelInstance("carrier")
+        m = self.link_mass_kg
+        M = SpatialInertia.MakeFromCentralInertia(m, [0, 0, 0],
+                                                  RotationalInertia(1e-3, 1e-3, 1e-3))
+        Mr = SpatialInertia.MakeFromCentralInertia(0.05, [0, 0, 0],
+                                                   RotationalInertia(1e-5, 1e-5, 1e-5))
+        bx = plant.AddRigidBody("carrier_x", inst, M)
+        bz = plant.AddRigidBody("carrier_z", inst, M)
+        br = plant.AddRigidBody("carrier_r", inst, Mr)
+        S = plant.AddFrame(FixedOffsetFrame(
+            "carrier_S", plant.world_frame(), X_WS))
+        jx = plant.AddJoint(PrismaticJoint("carrier_x", S, bx.body_frame(), [1, 0, 0]))
+        jz = plant.AddJoint(PrismaticJoint("carrier_z", bx.body_frame(), bz.body_frame(),
+                                           [0, 0, 1]))
+        jr = plant.AddJoint(RevoluteJoint("carrier_r", bz.body_frame(), br.body_frame(),
+                                          [0, 1, 0]))
+        for j, (kp, kd) in zip((jx, jz, jr), [(self.kp_lin_N_per_m, self.kd_lin_Ns_per_m)] * 2
+                               + [(self.kp_rot_Nm_per_rad, self.kd_rot_Nms_per_rad)],
+                               strict=True):
+            a = plant.AddJointActuator(j.name(), j)
+            a.set_controller_gains(PdControllerGains(p=kp, d=kd))
+        flange = plant.AddFrame(FixedOffsetFrame("carrier_flange", br.body_frame(),
+                                                  RigidTransform(RotationMatrix.MakeYRotation(
+                                                      np.pi))))
+        return CarrierHandles(inst, flange)
+
+    def desired_positions(self, plant: MultibodyPlant, handles: CarrierHandles,
+                          schedule: TcpSchedule, X_FT: RigidTransform) -> PiecewisePolynomial:
+        X_TF = X_FT.inverse()
+        q = np.empty((3, len(schedule.t_s)))
+        for i in range(len(schedule.t_s)):
+            X_SF = schedule.X_ST(i) @ X_TF
+            R = X_SF.rotation().matrix()
+            q[0, i] = X_SF.translation()[0]
+            q[1, i] = X_SF.translation()[2]
+            q[2, i] = np.arctan2(R[0, 2], R[0, 0]) - np.pi  # R_SF = Ry(theta + pi)
+        q[2] = np.unwrap(q[2])
+        q[2] -= 2 * np.pi * np.round(q[2, 0] / (2 * np.pi))
+        return hermite_through(schedule.t_s, q)
+
+    def feedforward(self, plant: MultibodyPlant, handles: CarrierHandles) -> FloatArray:
+        carried = self.link_mass_kg + 0.05 + self.payload_kg
+        return np.array([0.0, carried * GRAVITY_M_PER_S2, 0.0])
+
+
+def hermite_through(t: FloatArray, q: FloatArray) -> PiecewisePolynomial:
+    """A local C1 cubic Hermite spline through knots (columns of ``q``) at times ``t``.
+
+    Knot velocities are the mean of the adjacent secants, zero where either secant is zero
+    or they change sign (stationary knots stay stationary: no overshoot in the stages where
+    the carrier holds still, unlike a global C2 spline).
+    """
+    dt = np.diff(t)
+    sec = np.diff(q, axis=1) / dt
+    v = np.zeros_like(q)
+    mid = 0.5 * (sec[:, 1:] + sec[:, :-1])
+    same = (sec[:, 1:] * sec[:, :-1]) > 0.0
+    v[:, 1:-1] = np.where(same, mid, 0.0)
+    return PiecewisePolynomial.CubicHermite(t, q, v)
+
+
+def _smooth_times(dist: FloatArray, speed: float, ramp_s: float) -> FloatArray:
+    """Times (from 0) at which a smooth speed profile reaches the cumulative distances."""
+    total = float(dist[-1])
+    if total <= 0.0:
+        return np.zeros_like(dist)
+    t_r = min(ramp_s, total / speed)
+    T = total / speed + t_r
+    t = np.linspace(0.0, T, max(200, int(T / 1e-3)))
+    v = np.full_like(t, speed)
+    up = t < t_r
+    v[up] = speed * 0.5 * (1 - np.cos(np.pi * t[up] / t_r))
+    down = t > T - t_r
+    v[down] = speed * 0.5 * (1 - np.cos(np.pi * (T - t[down]) / t_r))
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    s *= total / s[-1]
+    return np.interp(dist, s, t)
+
+
+def make_schedule(
+    path: LiftPath, *, face_radius_m: float, tcp_speed_m_per_s: float = DEFAULT_TCP_SPEED_M_PER_S,
+    ramp_s: float = 0.3, settle_s: float = 0.2, grasp_s: float = 0.8, hold_s: float = 2.0,
+    max_knot_spacing_m: float = 5e-3,
+) -> TcpSchedule:
+    """Times the path's waypoints (see the module docstring); knots are thinned to at most
+    ``max_knot_spacing_m`` of travel (the path's 1 mm steps are denser than needed)."""
+    wp = path.waypoints
+    x, z = wp["x_strip_m"].to_numpy(float), wp["z_strip_m"].to_numpy(float)
+    a = np.deg2rad(wp["alpha_deg"].to_numpy(float))
+    seg = wp["segment"].to_numpy()
+    step = np.maximum(np.hypot(np.diff(x), np.diff(z)), face_radius_m * np.abs(np.diff(a)))
+    t_lift0 = settle_s + grasp_s
+    ts, xs, zs, als = [[0.0, t_lift0]], [[x[0]] * 2], [[z[0]] * 2], [[a[0]] * 2]
+    t0 = t_lift0
+    boundaries = np.flatnonzero(seg[1:] != seg[:-1]) + 1
+    starts = np.concatenate([[0], boundaries])
+    ends = np.concatenate([boundaries, [len(x) - 1]])
+    for s0, s1 in zip(starts, ends, strict=True):
+        if s1 <= s0:
+            continue
+        d = np.concatenate([[0.0], np.cumsum(step[s0:s1])])
+        keep = [0]
+        for k in range(1, len(d)):
+            if d[k] - d[keep[-1]] >= max_knot_spacing_m or k == len(d) - 1:
+                keep.append(k)
+        idx = np.array(keep)
+        tt = _smooth_times(d[idx], tcp_speed_m_per_s, ramp_s)
+        ts.append(t0 + tt[1:])
+        xs.append(x[s0 + idx[1:]])
+        zs.append(z[s0 + idx[1:]])
+        als.append(a[s0 + idx[1:]])
+        t0 += float(tt[-1])
+    t_lift1 = t0
+    ts.append([t_lift1 + hold_s])
+    xs.append([x[-1]])
+    zs.append([z[-1]])
+    als.append([a[-1]])
+    return TcpSchedule(
+        t_s=np.concatenate(ts), x_S_m=np.concatenate(xs), z_S_m=np.concatenate(zs),
+        alpha_rad=np.concatenate(als), tcp=path.tcp, t_air_on_s=settle_s,
+        t_lift_start_s=t_lift0, t_lift_end_s=t_lift1, t_end_s=t_lift1 + hold_s)
+
+
+@dataclass
+class LiftResult:
+    """A lift's samples and summary.
+
+    Attributes:
+        samples: one row per sensor sample (see ``simulate_lift``).
+        summary: held, dropped, t_drop_s, peak_F_N, slip_m, max_slip_m, final_alpha_A_deg ...
+        schedule: the TCP schedule followed.
+    """
+
+    samples: pd.DataFrame
+    summary: dict
+    schedule: TcpSchedule
+    meta: dict = field(default_factory=dict)
+    positions: NDArray[np.float64] | None = None
+    """The plant's positions at every sample (rows as ``samples``), for replays."""
+
+
+def _placement_X_WS(placement: StripPlacement) -> RigidTransform:
+    return RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)
+
+
+def simulate_lift(
+    *,
+    material: Material,
+    method: str,
+    pressure_kpa: float,
+    seed: int = 0,
+    num_links: int = 50,
+    path: LiftPath | None = None,
+    carrier: Carrier | None = None,
+    placement: StripPlacement | None = None,
+    constants: PneumaticConstants | None = None,
+    tcp_speed_m_per_s: float = DEFAULT_TCP_SPEED_M_PER_S,
+    hold_s: float = 2.0,
+    grasp_s: float = 0.8,
+    sample_rate_hz: float = DEFAULT_RATE_HZ,
+    time_step_s: float = TIME_STEP_S,
+    contact_approximation: str = "lagged",
+    stop_when_dropped: bool = False,
+    compensate_payload: bool = False,
+    sensor_spec: Nano17Spec | None = None,
+) -> LiftResult:
+    """Simulates grasp, lift and hold; returns the Nano17 samples and a summary.
+
+    Args:
+        material: the strip's material.
+        method: ``"A"`` ... ``"D"`` (trajectory T1/T2 with gripper G1/G2).
+        pressure_kpa: gauge supply pressure (kPa).
+        seed: seed of the outflow vibration (same seed, same rows).
+        num_links: strip links N.
+        path: a custom TCP path (waypoints in S with ``segment``); default the method's
+            ``lift_path`` (T1 or T2) for this material. Its ``tcp`` picks the gripper frame.
+        carrier: default ``PlanarCarrier()``.
+        placement: the strip's pose in the cell; default ``StripPlacement()``.
+        constants: the air-force constants (default ``PneumaticConstants()`` with the
+            calibrated scale, ``cell.pneumatic.CALIBRATED_SUCTION_SCALE``).
+        tcp_speed_m_per_s, hold_s, grasp_s: timing (see ``make_schedule``).
+        sample_rate_hz: the sensor's rate.
+        time_step_s: the plant's step.
+        contact_approximation: ``"lagged"`` or ``"similar"``.
+        stop_when_dropped: end the run at the first check (every 0.25 s) after a drop
+            (for pressure searches).
+        compensate_payload: subtract the change, since the tare, of the static reaction of
+            the payload below the sensing weld (tool half + gripper, masses and centre of mass
+            from the plant) as the gripper turns (``ft_sensor.payload_wrench``), applied to
+            the unquantised wrench before quantisation.
+        sensor_spec: the sensor's resolution and ranges (default SI-25-0.25).
+
+    Returns:
+        ``LiftResult``; ``samples`` columns: t_s, stage, Fx_N, Fy_N, Fz_N, Tx_Nm, Ty_Nm,
+        Tz_Nm, F_N, saturated, held, free_end_x_m, x_m, y_m, z_m, qw, qx, qy, qz (TCP pose in
+        the world).
+
+    Raises:
+        SimulationDivergedError: non-finite or exploding state, or the contact solver failed.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {sorted(METHODS)}, got {method!r}")
+    trajectory, gripper_name = METHODS[method]
+    placement = placement or StripPlacement()
+    if constants is None:
+        from cell import pneumatic
+
+        scale = pneumatic.CALIBRATED_SUCTION_SCALE
+        constants = PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+    carrier = carrier or PlanarCarrier()
+    if path is None:
+        path = lift_path(trajectory, strip_length_m=material.length_m, k=material.k_covering,
+                         thickness_m=material.thickness_m, placement=placement)
+    X_WS = _placement_X_WS(placement)
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=time_step_s, contact_model="point",
+                             discrete_contact_approximation=contact_approximation,
+                             use_sampled_output_ports=True), builder)
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(str(PACKAGE_XML))
+    (table,) = parser.AddModelsFromUrl("package://dexlift/table/table.sdf")
+    p_W_mid = X_WS.multiply([0.5 * material.length_m, 0.0, 0.0])
+    X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], placement.z_m - TABLE_TOP_Z_M])
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table", table), X_W_table)
+    strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links)
+    table_body = plant.GetBodyByName("table", table)
+    set_friction(plant, scene_graph, table_body, strip.friction.mu_covering,
+                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    handles = carrier.add_to_plant(plant, X_WS)
+    (nano,) = parser.AddModelsFromUrl("package://dexlift/nano17/nano17.sdf")
+    plant.WeldFrames(handles.flange, plant.GetFrameByName("nano17_mount", nano))
+    (grip,) = parser.AddModelsFromUrl(f"package://dexlift/gripper/{gripper_name}.sdf")
+    plant.WeldFrames(plant.GetFrameByName("nano17_tool_face", nano),
+                     plant.GetFrameByName("gripper_mount", grip))
+    gripper_body = plant.GetBodyByName("gripper_body", grip)
+    set_friction(plant, scene_graph, gripper_body, strip.friction.mu_gripper,
+                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    for name in ("nano17_mount", "nano17_tool"):
+        set_friction(plant, scene_graph, plant.GetBodyByName(name, nano),
+                     strip.friction.mu_gripper, point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    plant.Finalize()
+
+    tcp_frame = plant.GetFrameByName(f"tcp_{path.tcp}", grip)
+    ctx0 = plant.CreateDefaultContext()
+    X_FT = plant.CalcRelativeTransform(ctx0, handles.flange, tcp_frame)
+    X_GTc = plant.CalcRelativeTransform(ctx0, gripper_body.body_frame(),
+                                        plant.GetFrameByName("tcp_classic", grip))
+    face_radius = 0.5 * 0.05 if constants is None else constants.face_radius_m
+    schedule = make_schedule(path, face_radius_m=face_radius,
+                             tcp_speed_m_per_s=tcp_speed_m_per_s, hold_s=hold_s, grasp_s=grasp_s)
+    q_des = carrier.desired_positions(plant, handles, schedule, X_FT)
+
+    return _wire_and_run(
+        builder=builder, plant=plant, scene_graph=scene_graph, strip=strip, material=material,
+        method=method, pressure_kpa=pressure_kpa, seed=seed, gripper_name=gripper_name,
+        gripper_body=gripper_body, nano=nano, tcp_frame=tcp_frame, X_GTc=X_GTc,
+        schedule=schedule, q_des=q_des, carrier_instance=handles.model_instance,
+        feedforward=carrier.feedforward(plant, handles), constants=constants,
+        sample_rate_hz=sample_rate_hz, stop_when_dropped=stop_when_dropped,
+        compensate_payload=compensate_payload, sensor_spec=sensor_spec,
+        meta={"material": material.label, "method": method, "pressure_kpa": pressure_kpa,
+              "seed": seed, "num_links": num_links, "time_step_s": time_step_s,
+              "suction_scale": constants.suction_scale, "tcp": path.tcp,
+              "gripper": gripper_name, "trajectory": trajectory, "carrier": "planar"},
+        ctx0=ctx0)
+
+
+def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, pressure_kpa, seed,
+                  gripper_name, gripper_body, nano, tcp_frame, X_GTc, schedule, q_des,
+                  carrier_instance, feedforward, constants, sample_rate_hz, stop_when_dropped,
+                  compensate_payload, sensor_spec, meta, ctx0) -> LiftResult:
+    """Connects the carrier's desired state, the air forces, the Nano17 and the logs; runs."""
+    src = builder.AddSystem(TrajectorySource(q_des, output_derivative_order=1))
+    builder.Connect(src.get_output_port(), plant.get_desired_state_input_port(
+        carrier_instance))
+    ff = builder.AddSystem(ConstantVectorSource(feedforward))
+    builder.Connect(ff.get_output_port(), plant.get_actuation_input_port(carrier_instance))
+    zeros = builder.AddSystem(ConstantVectorSource(np.zeros(2 * strip.num_actuators)))
+    builder.Connect(zeros.get_output_port(),
+                    plant.get_desired_state_input_port(strip.model_instance))
+
+    air = PneumaticGripper(
+        strip=strip, gripper_body=gripper_body, X_GTc=X_GTc, pressure_kpa=pressure_kpa,
+        porous=material.porous, redirect=(gripper_name == "g2"), t_air_on_s=schedule.t_air_on_s,
+        duration_s=schedule.t_end_s, seed=seed, constants=constants)
+    builder.AddSystem(air)
+    builder.Connect(plant.get_state_output_port(strip.model_instance), air.strip_state)
+    builder.Connect(plant.get_body_poses_output_port(), air.body_poses)
+    builder.Connect(air.forces, plant.get_applied_spatial_force_input_port())
+
+    period = 1.0 / sample_rate_hz
+    t_tare = schedule.t_air_on_s - period
+    sensor = Nano17Sensor(plant=plant, t_tare_s=max(t_tare, 0.0),
+                                            rate_hz=sample_rate_hz,
+                                            spec=Nano17Spec(force_resolution_N=1e-12,
+                                                            torque_resolution_Nm=1e-12,
+                                                            force_range_N=(1e9,) * 3,
+                                                            torque_range_Nm=1e9))
+    builder.AddSystem(sensor)
+    builder.Connect(plant.get_reaction_forces_output_port(), sensor.reaction_forces)
+    nx = plant.num_multibody_states()
+    zoh = builder.AddSystem(ZeroOrderHold(period, nx))
+    builder.Connect(plant.get_state_output_port(), zoh.get_input_port())
+    log_f = builder.AddSystem(VectorLogSink(8, period))
+    builder.Connect(sensor.wrench, log_f.get_input_port())
+    log_x = builder.AddSystem(VectorLogSink(nx, period))
+    builder.Connect(zoh.get_output_port(), log_x.get_input_port())
+    diagram = builder.Build()
+
+    simulator = Simulator(diagram)
+    root = simulator.get_mutable_context()
+    pc = plant.GetMyMutableContextFromRoot(root)
+    _set_carrier_start(plant, pc, carrier_instance, q_des)
+
+    strip_v = slice(plant.num_positions(), nx)
+    held_once = False
+    monitor = _make_monitor(plant, strip_v, nx)
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+    try:
+        if stop_when_dropped:
+            t = 0.0
+            while t < schedule.t_end_s - 1e-9:
+                t = min(t + 0.25, schedule.t_end_s)
+                simulator.AdvanceTo(t)
+                if _quick_held(plant, pc, strip, gripper_body, X_GTc, constants):
+                    held_once = True
+                elif held_once or t > schedule.t_lift_start_s:
+                    break
+        else:
+            simulator.AdvanceTo(schedule.t_end_s)
+    except RuntimeError as err:
+        if isinstance(err, SimulationDivergedError):
+            raise
+        raise SimulationDivergedError(f"simulation failed at t = {root.get_time():.4f} s: {err}") \
+            from err
+
+    payload = None
+    if compensate_payload:
+        tool = plant.GetBodyByName("nano17_tool", nano)
+        bodies = [tool, gripper_body]
+        m_p = sum(b.default_mass() for b in bodies)
+        X_TW0 = plant.CalcRelativeTransform(ctx0, tool.body_frame(), plant.world_frame())
+        p_com = sum(b.default_mass() * (X_TW0 @ plant.EvalBodyPoseInWorld(ctx0, b)).multiply(
+            b.default_com()) for b in bodies) / m_p
+        payload = (m_p, np.asarray(p_com), tool)
+    samples = _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
+                       period, schedule, constants, payload, sensor_spec or Nano17Spec())
+    summary = _summary(samples, schedule)
+    lx = log_x.FindLog(root)
+    keep = lx.sample_times() >= period - 1e-12
+    positions = lx.data()[: plant.num_positions(), keep].T.copy()
+    return LiftResult(samples=samples, summary=summary, schedule=schedule, meta=meta,
+                      positions=positions)
+
+
+
+
+def _set_carrier_start(plant: MultibodyPlant, context: Context, instance: ModelInstanceIndex,
+                       q_des: PiecewisePolynomial) -> None:
+    """Puts the carrier at its desired start (actuator order) with the positions it maps to."""
+    q0 = np.asarray(q_des.value(0.0)).ravel()
+    q = plant.GetPositions(context).copy()
+    for k, index in enumerate(plant.GetJointActuatorIndices(instance)):
+        q[plant.get_joint_actuator(index).joint().position_start()] = q0[k]
+    plant.SetPositions(context, q)
+
+
+def _make_monitor(plant: MultibodyPlant, v_slice: slice, nx: int) -> Callable:
+    counter = [0]
+
+    def monitor(root_context: Context) -> EventStatus:
+        counter[0] += 1
+        if counter[0] % 10:
+            return EventStatus.DidNothing()
+        x = plant.GetMyContextFromRoot(root_context).get_discrete_state(0).value()
+        if not np.all(np.isfinite(x)) or np.max(np.abs(x[v_slice])) > DIVERGENCE_SPEED_M_PER_S:
+            raise SimulationDivergedError(
+                f"diverged at t = {root_context.get_time():.4f} s (non-finite or velocity > "
+                f"{DIVERGENCE_SPEED_M_PER_S:g})")
+        return EventStatus.DidNothing()
+
+    return monitor
+
+
+def _held_from(strip: Strip, q: FloatArray, X_SG: RigidTransform, X_GTc: RigidTransform,
+               radius: float) -> tuple[bool, float, float]:
+    """(held, free end x_S, strip angle at A in deg: the angle to x_S of the first link whose
+    centre lies past the face's A edge, s > R; NaN if none)."""
+    X_STc = X_SG @ X_GTc
+    R = X_STc.rotation().matrix()
+    c = X_STc.translation()[[0, 2]]
+    centres, _ = strip.centres_S(q)
+    rel = centres - c
+    s = rel @ R[[0, 2], 0]
+    z = rel @ R[[0, 2], 2] - 0.5 * strip.thickness_m
+    held = bool(np.any((np.abs(s) < radius) & (z < HELD_GAP_M) & (z > -strip.thickness_m)))
+    past = np.flatnonzero(s > radius)
+    alpha_A = float("nan")
+    if past.size:
+        i = past[np.argmin(s[past])]
+        alpha_A = float(np.rad2deg(strip.link_angles(q)[i]))
+    return held, float(strip.nodes_S(q)[0, 0]), alpha_A
+
+
+def _quick_held(plant: MultibodyPlant, pc: Context, strip: Strip, gripper_body: RigidBody,
+                X_GTc: RigidTransform, constants: PneumaticConstants) -> bool:
+    q = plant.GetPositions(pc, strip.model_instance)
+    X_SG = strip.X_WS.inverse() @ plant.EvalBodyPoseInWorld(pc, gripper_body)
+    return _held_from(strip, q, X_SG, X_GTc, constants.face_radius_m)[0]
+
+
+def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
+             period, schedule, constants, payload, spec) -> pd.DataFrame:
+    lf = log_f.FindLog(root)
+    lx = log_x.FindLog(root)
+    t_log = lf.sample_times()
+    keep = t_log >= period - 1e-12  # row k holds the sample taken at t_log[k] - period
+    t = t_log[keep] - period
+    F = lf.data()[:, keep].T
+    X = lx.data()[:, keep].T
+    if not np.all(np.isfinite(F)) or not np.all(np.isfinite(X)):
+        raise SimulationDivergedError("non-finite samples")
+    ctx = plant.CreateDefaultContext()
+    nq = plant.num_positions()
+    held = np.zeros(len(t), bool)
+    free_x = np.zeros(len(t))
+    alpha_A = np.zeros(len(t))
+    pose = np.zeros((len(t), 7))
+    X_SW = strip.X_WS.inverse()
+    R_WSensor = np.zeros((len(t), 3, 3))
+    for k in range(len(t)):
+        plant.SetPositions(ctx, X[k, :nq])
+        q = plant.GetPositions(ctx, strip.model_instance)
+        X_WG = plant.EvalBodyPoseInWorld(ctx, gripper_body)
+        held[k], free_x[k], alpha_A[k] = _held_from(strip, q, X_SW @ X_WG, X_GTc,
+                                                    constants.face_radius_m)
+        X_WT = tcp_frame.CalcPoseInWorld(ctx)
+        quat = X_WT.rotation().ToQuaternion()
+        wxyz = np.array([quat.w(), quat.x(), quat.y(), quat.z()])
+        if wxyz[0] < 0:
+            wxyz = -wxyz
+        pose[k] = np.concatenate([X_WT.translation(), wxyz])
+        if payload is not None:
+            R_WSensor[k] = plant.EvalBodyPoseInWorld(ctx, payload[2]).rotation().matrix()
+    F = F.copy()
+    wrench = F[:, :6]
+    if payload is not None:
+        k_tare = int(np.searchsorted(t, schedule.t_air_on_s - period - 1e-9))
+        W0 = payload_wrench(payload[0], payload[1], R_WSensor[k_tare])
+        for k in range(len(t)):
+            wrench[k] -= payload_wrench(payload[0], payload[1], R_WSensor[k]) - W0
+    for k in range(len(t)):
+        wrench[k], sat = quantise(wrench[k], spec)
+        F[k, 6] = float(sat)
+    df = pd.DataFrame({
+        "t_s": t, "stage": schedule.stage(t),
+        "Fx_N": F[:, 0], "Fy_N": F[:, 1], "Fz_N": F[:, 2],
+        "Tx_Nm": F[:, 3], "Ty_Nm": F[:, 4], "Tz_Nm": F[:, 5],
+    })
+    df["F_N"] = np.linalg.norm(F[:, :3], axis=1)
+    df["saturated"] = F[:, 6] > 0.5
+    df["held"] = held
+    df["free_end_x_m"] = free_x
+    df["alpha_A_deg"] = alpha_A
+    for i, name in enumerate(["x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"]):
+        df[name] = pose[:, i]
+    return df
+
+
+def _summary(df: pd.DataFrame, schedule: TcpSchedule) -> dict:
+    held = df["held"].to_numpy()
+    t = df["t_s"].to_numpy()
+    after = t >= schedule.t_lift_start_s
+    lost = after & ~held
+    t_drop = float(t[np.argmax(lost)]) if lost.any() else None
+    x0 = float(df["free_end_x_m"].iloc[0])
+    lift_end = df[t <= schedule.t_lift_end_s]
+    active = df[after]
+    return {
+        "held": bool(held[-1]) and not lost.any(),
+        "dropped": bool(lost.any()),
+        "t_drop_s": t_drop,
+        "grasped": bool(held[(t >= schedule.t_air_on_s) & (t < schedule.t_lift_start_s)].any()),
+        "peak_F_N": float(active["F_N"].max()) if len(active) else float("nan"),
+        "slip_m": float(lift_end["free_end_x_m"].iloc[-1] - x0),
+        "max_slip_m": float((df["free_end_x_m"] - x0).abs().max()),
+        "saturated": bool(df["saturated"].any()),
+    }
+
+
+def lift_succeeds(*, material: Material, method: str, pressure_kpa: float, suction_scale: float,
+                  num_links: int = 20, seed: int = 0, **kwargs: Any) -> bool:
+    """Whether ``method`` lifts and holds ``material`` at ``pressure_kpa`` with a given scale."""
+    result = simulate_lift(material=material, method=method, pressure_kpa=pressure_kpa,
+                           seed=seed, num_links=num_links,
+                           constants=PneumaticConstants(suction_scale=suction_scale),
+                           stop_when_dropped=True, **kwargs)
+    return bool(result.summary["held"])
+
+
+def calibrate_suction_scale(*, lo: float = 0.5, hi: float = 20.0, rel_tol: float = 0.05,
+                            num_links: int = 20, pressure_kpa: float = 105.0,
+                            **kwargs: Any) -> tuple[float, list[tuple[float, bool]]]:
+    """The ONE calibration: the smallest suction scale at which method D lifts material 2 at
+    ``pressure_kpa`` (the paper's minimum, 105 kPa), by geometric bisection to ``rel_tol``.
+
+    Returns:
+        (scale, [(scale tried, success), ...]); the returned scale is the smallest success.
+
+    Raises:
+        ValueError: D fails at ``hi`` or succeeds at ``lo`` (the bracket does not hold).
+    """
+    from planning.materials import material
+
+    m2 = material(2)
+    history: list[tuple[float, bool]] = []
+
+    def ok(s: float) -> bool:
+        r = lift_succeeds(material=m2, method="D", pressure_kpa=pressure_kpa, suction_scale=s,
+                          num_links=num_links, **kwargs)
+        history.append((s, r))
+        return r
+
+    if not ok(hi):
+        raise ValueError(f"method D fails on material 2 at {pressure_kpa} kPa even at scale {hi}")
+    if ok(lo):
+        raise ValueError(f"method D already lifts material 2 at scale {lo}: lower the bracket")
+    while hi / lo > 1.0 + rel_tol:
+        mid = float(np.sqrt(lo * hi))
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi, history
