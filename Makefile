@@ -14,13 +14,23 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-## The main job: the paths of material 4 and the paper's figures, into $(OUT)/.
+## The main job, for material 4 (the paper's Fig. 15 material): plans T1 and T2 (verified JSON,
+## CSV and kinematic replays), simulates methods A-D at $(PRESSURE) kPa in the cell (force
+## profiles, table, runs and replays), and the paper's Fig. 4 and Fig. 10, into $(OUT)/.
+PRESSURE ?= 150
+LINKS ?= 20
 demo: $(STAMP)
-	$(VENV)/bin/dexlift path --material 4 --method T2 -o $(OUT)/path_T2_material4.json
-	$(VENV)/bin/dexlift path --material 4 --method T1 -o $(OUT)/path_T1_material4.json
+	$(VENV)/bin/dexlift plan --material 4 --method T1 -o $(OUT)/plan_T1_material4.json --csv $(OUT)/plan_T1_material4.csv --html $(OUT)/plan_T1_material4.html
+	$(VENV)/bin/dexlift plan --material 4 --method T2 -o $(OUT)/plan_T2_material4.json --csv $(OUT)/plan_T2_material4.csv --html $(OUT)/plan_T2_material4.html
+	$(VENV)/bin/dexlift compare --material 4 --pressure $(PRESSURE) --links $(LINKS) --html -o $(OUT)/compare_material4
 	$(VENV)/bin/dexlift path --material 4 --method T2 -o $(OUT)/path_T2_material4.csv
 	$(VENV)/bin/dexlift figures -o $(OUT)
-	@echo "results in $(OUT)/"
+	@echo
+	@echo "plans (ROS JointTrajectory JSON, CSV, replay): $(OUT)/plan_T1_material4.* $(OUT)/plan_T2_material4.*"
+	@echo "force profiles (Fig. 15 style):               $(OUT)/compare_material4/fig15_forces.png"
+	@echo "force table:                                  $(OUT)/compare_material4/forces.csv"
+	@echo "runs A-D and their replays:                   $(OUT)/compare_material4/run_method_*.csv, replay_method_*.html"
+	@echo "paper figures:                                $(OUT)/fig4_vertical_lift.png $(OUT)/fig10_dexterous_paths.png"
 
 ## The default suite (2 workers; slow studies excluded).
 test: $(STAMP)
