@@ -24,7 +24,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from cell.io import write_text
 from models import MODELS_DIR
-from planning.errors import InputError
+from planning.errors import InputError, parse_yaml
 from planning.geometry import StripPlacement
 
 SCENARIOS_FILE = MODELS_DIR / "cell" / "scenarios.yaml"
@@ -223,13 +223,7 @@ def validate(scenario: Scenario) -> Scenario:
 
 
 def _parse_yaml(text: str, where: str) -> Any:
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(err, "problem", None) or "not valid YAML"
-        raise InputError(where, "valid YAML", detail=f"{problem}{at}") from None
+    return parse_yaml(text, where)
 
 
 def _load_checked(data: Any, defaults: Scenario, where: str) -> Scenario:

@@ -21,3 +21,16 @@ class InputError(ValueError):
         if detail:
             message += f" ({detail})"
         super().__init__(" ".join(message.split()))
+
+
+def parse_yaml(text: str, field: str, got: Any = None) -> Any:
+    """``yaml.safe_load(text)``; broken YAML is an InputError naming ``field`` and the line."""
+    import yaml
+
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or "not valid YAML"
+        raise InputError(field, "valid YAML", got, detail=f"{problem}{at}") from None

@@ -11,10 +11,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from models import MODELS_DIR
-from planning.errors import InputError
+from planning.errors import InputError, parse_yaml
 
 TABLE1_PATH = MODELS_DIR / "materials" / "table1.yaml"
 GRAVITY_M_PER_S2 = 9.81
@@ -114,13 +112,7 @@ def _load_yaml(path: Path, field: str) -> Any:
     except OSError as err:
         raise InputError(field, "a readable YAML file", str(path),
                          detail=err.strerror or type(err).__name__) from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(err, "problem", None) or "not valid YAML"
-        raise InputError(field, "valid YAML", str(path), detail=f"{problem}{at}") from None
+    return parse_yaml(text, field, str(path))
 
 
 def table1() -> dict[int, Material]:
