@@ -17,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pydrake.geometry import Meshcat
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Meshcat, Role
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
@@ -65,7 +65,8 @@ def schedule_from_plan(plan: JointPlan, path: LiftPath, timing: RobotTiming) -> 
                        t_end_s=timing.t_end_s)
 
 
-def _strip_adder(material: Material, X_WS, num_links: int, added: dict, *, drive: bool):
+def _strip_adder(material: Material, X_WS, num_links: int, added: dict, *, drive: bool,
+                 working_arm: str = "right"):
     """The ``add_models`` hook of the simulated cell: the strip, the materials' friction on the
     covering and on the tool, and (``drive``) the robot's PD gains."""
 
@@ -83,9 +84,52 @@ def _strip_adder(material: Material, X_WS, num_links: int, added: dict, *, drive
                          point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
         if drive:
             set_robot_gains(plant, plant.GetModelInstanceByName("sda10f"))
+            filter_irrelevant_collisions(plant, scene_graph, strip, working_arm)
         added["strip"] = strip
 
     return add_models
+
+
+STRIP_NEAR_ROBOT_LINKS = ("link_5_r", "link_6_b", "link_7_t")
+"""The working arm's links (suffixes) whose collision geometry keeps its pairs with the strip in
+the simulated plant: the forearm and wrist above the gripper, the only robot parts a strip
+hanging from the gripper (at most its 0.5 m below the face) can reach."""
+
+
+def filter_irrelevant_collisions(plant, scene_graph, strip, working_arm: str) -> None:
+    """Filters, in the SIMULATED plant only (the planner's plant keeps every pair), the collision
+    pairs that the lift's physics does not need: robot-robot, robot-table and robot-tool (the
+    plan is verified collision-free against them, and the PD-driven robot follows it), and
+    robot-strip except for the working arm's ``STRIP_NEAR_ROBOT_LINKS``. The strip keeps its
+    pairs with the table, the gripper, the Nano17 and the working wrist; the tool keeps its
+    pairs with the table."""
+    inspector = scene_graph.model_inspector()
+    robot = plant.GetModelInstanceByName("sda10f")
+    tool = [plant.GetModelInstanceByName(n) for n in ("gripper", "nano17")]
+    table = plant.GetModelInstanceByName("table")
+    robot_ids: list = []
+    near_ids: list = []
+    tool_ids: list = []
+    table_ids: list = []
+    for gid in inspector.GetAllGeometryIds(Role.kProximity):
+        body = plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
+        if body is None:
+            continue
+        inst = body.model_instance()
+        if inst == robot:
+            robot_ids.append(gid)
+            if any(body.name() == f"arm_{working_arm}_{s}" for s in STRIP_NEAR_ROBOT_LINKS):
+                near_ids.append(gid)
+        elif inst in tool:
+            tool_ids.append(gid)
+        elif inst == table:
+            table_ids.append(gid)
+    far_ids = [g for g in robot_ids if g not in near_ids]
+    decl = (CollisionFilterDeclaration()
+            .ExcludeWithin(GeometrySet(robot_ids))
+            .ExcludeBetween(GeometrySet(robot_ids), GeometrySet(table_ids + tool_ids))
+            .ExcludeBetween(GeometrySet(far_ids), GeometrySet(list(strip.geometry_ids))))
+    scene_graph.collision_filter_manager().Apply(decl)
 
 
 def _sim_cell(sc: Scenario, *, material: Material, X_WS, num_links: int, time_step_s: float,
@@ -95,7 +139,8 @@ def _sim_cell(sc: Scenario, *, material: Material, X_WS, num_links: int, time_st
                                   discrete_contact_approximation=contact_approximation,
                                   use_sampled_output_ports=True)
     cell = build_cell(scenario=sc, builder=builder,
-                      add_models=_strip_adder(material, X_WS, num_links, added, drive=drive),
+                      add_models=_strip_adder(material, X_WS, num_links, added, drive=drive,
+                                              working_arm=sc.working_arm),
                       locked_joints=idle_arm_locks(sc), plant_config=config, meshcat=meshcat)
     return builder, cell
 

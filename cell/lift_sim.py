@@ -98,6 +98,14 @@ placement's z (the cell's scenario may place it elsewhere: the strip must lie on
 DEFAULT_TCP_SPEED_M_PER_S = 0.05
 HELD_GAP_M = 2e-3
 COVERING_STIFFNESS_N_PER_M = 1e6
+AIR_FORCE_OUTPUT = "generalized"
+"""How the air forces reach the plant: ``"generalized"`` (the strip's J^T F on the applied
+generalized force input, the gripper's reaction as one spatial force: the fast path) or
+``"spatial"`` (one ExternallyAppliedSpatialForce per link: the reference form). Same physics."""
+AIR_UPDATE_PERIOD_S: float | None = None
+"""None: the air forces are evaluated from the current state at every step; a period > 0 holds
+them between periodic updates (``cell.pneumatic.PneumaticGripper``)."""
+_DEFAULT: Any = object()
 DIVERGENCE_SPEED_M_PER_S = 50.0
 """Any strip or carrier generalized velocity beyond this (m/s or rad/s) counts as a blow-up."""
 
@@ -452,7 +460,8 @@ def simulate_lift(
 def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, pressure_kpa, seed,
                   gripper_name, gripper_body, nano, tcp_frame, X_GTc, schedule, q_des,
                   carrier_instance, feedforward, constants, sample_rate_hz, stop_when_dropped,
-                  compensate_payload, sensor_spec, meta, ctx0) -> LiftResult:
+                  compensate_payload, sensor_spec, meta, ctx0, air_output=None,
+                  air_update_period_s=_DEFAULT) -> LiftResult:
     """Connects the carrier's desired state, the air forces, the Nano17 and the logs; runs."""
     src = builder.AddSystem(TrajectorySource(q_des, output_derivative_order=1))
     builder.Connect(src.get_output_port(), plant.get_desired_state_input_port(
@@ -466,11 +475,17 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
     air = PneumaticGripper(
         strip=strip, gripper_body=gripper_body, X_GTc=X_GTc, pressure_kpa=pressure_kpa,
         porous=material.porous, redirect=(gripper_name == "g2"), t_air_on_s=schedule.t_air_on_s,
-        duration_s=schedule.t_end_s, seed=seed, constants=constants)
+        duration_s=schedule.t_end_s, seed=seed, constants=constants, plant=plant,
+        update_period_s=AIR_UPDATE_PERIOD_S if air_update_period_s is _DEFAULT
+        else air_update_period_s)
     builder.AddSystem(air)
     builder.Connect(plant.get_state_output_port(strip.model_instance), air.strip_state)
-    builder.Connect(plant.get_body_poses_output_port(), air.body_poses)
-    builder.Connect(air.forces, plant.get_applied_spatial_force_input_port())
+    builder.Connect(plant.get_state_output_port(), air.plant_state)
+    if (AIR_FORCE_OUTPUT if air_output is None else air_output) == "spatial":
+        builder.Connect(air.forces, plant.get_applied_spatial_force_input_port())
+    else:
+        builder.Connect(air.generalized_forces, plant.get_applied_generalized_force_input_port())
+        builder.Connect(air.gripper_force, plant.get_applied_spatial_force_input_port())
 
     period = 1.0 / sample_rate_hz
     t_tare = schedule.t_air_on_s - period
@@ -587,6 +602,28 @@ def _held_from(strip: Strip, q: FloatArray, X_SG: RigidTransform, X_GTc: RigidTr
     return held, float(strip.nodes_S(q)[0, 0]), alpha_A
 
 
+def _held_many(strip: Strip, Q: FloatArray, R_STc: FloatArray, p_STc: FloatArray,
+               radius: float) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
+    """``_held_from`` for K samples at once: strip positions Q (K, nq), the classic TCP's
+    rotations R_STc (K, 3, 3) and positions p_STc (K, 3) in S."""
+    phi = np.cumsum(Q[:, 2:], axis=1)
+    ell = strip.lengths_m
+    nx = np.cumsum(ell * np.cos(phi), axis=1)
+    nz = np.cumsum(ell * np.sin(phi), axis=1)
+    x0, z0 = Q[:, :1], Q[:, 1:2] + 0.5 * strip.thickness_m
+    nx = np.hstack([x0, x0 + nx])
+    nz = np.hstack([z0, z0 + nz])
+    cx = 0.5 * (nx[:, :-1] + nx[:, 1:]) - p_STc[:, 0:1]
+    cz = 0.5 * (nz[:, :-1] + nz[:, 1:]) - p_STc[:, 2:3]
+    s = cx * R_STc[:, 0, 0:1] + cz * R_STc[:, 2, 0:1]
+    z = cx * R_STc[:, 0, 2:3] + cz * R_STc[:, 2, 2:3] - 0.5 * strip.thickness_m
+    held = np.any((np.abs(s) < radius) & (z < HELD_GAP_M) & (z > -strip.thickness_m), axis=1)
+    past = s > radius
+    i = np.argmin(np.where(past, s, np.inf), axis=1)
+    alpha = np.where(past.any(axis=1), np.rad2deg(phi[np.arange(len(i)), i]), np.nan)
+    return held, np.asarray(Q[:, 0], dtype=np.float64), alpha
+
+
 def _quick_held(plant: MultibodyPlant, pc: Context, strip: Strip, gripper_body: RigidBody,
                 X_GTc: RigidTransform, constants: PneumaticConstants) -> bool:
     q = plant.GetPositions(pc, strip.model_instance)
@@ -607,18 +644,18 @@ def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
         raise SimulationDivergedError("non-finite samples")
     ctx = plant.CreateDefaultContext()
     nq = plant.num_positions()
-    held = np.zeros(len(t), bool)
-    free_x = np.zeros(len(t))
-    alpha_A = np.zeros(len(t))
     pose = np.zeros((len(t), 7))
     X_SW = strip.X_WS.inverse()
     R_WSensor = np.zeros((len(t), 3, 3))
+    Q = np.empty((len(t), strip.planar_joint.num_positions() + strip.num_actuators))
+    R_STc = np.empty((len(t), 3, 3))
+    p_STc = np.empty((len(t), 3))
     for k in range(len(t)):
         plant.SetPositions(ctx, X[k, :nq])
-        q = plant.GetPositions(ctx, strip.model_instance)
-        X_WG = plant.EvalBodyPoseInWorld(ctx, gripper_body)
-        held[k], free_x[k], alpha_A[k] = _held_from(strip, q, X_SW @ X_WG, X_GTc,
-                                                    constants.face_radius_m)
+        Q[k] = plant.GetPositions(ctx, strip.model_instance)
+        X_STc = X_SW @ plant.EvalBodyPoseInWorld(ctx, gripper_body) @ X_GTc
+        R_STc[k] = X_STc.rotation().matrix()
+        p_STc[k] = X_STc.translation()
         X_WT = tcp_frame.CalcPoseInWorld(ctx)
         quat = X_WT.rotation().ToQuaternion()
         wxyz = np.array([quat.w(), quat.x(), quat.y(), quat.z()])
@@ -627,6 +664,7 @@ def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
         pose[k] = np.concatenate([X_WT.translation(), wxyz])
         if payload is not None:
             R_WSensor[k] = plant.EvalBodyPoseInWorld(ctx, payload[2]).rotation().matrix()
+    held, free_x, alpha_A = _held_many(strip, Q, R_STc, p_STc, constants.face_radius_m)
     F = F.copy()
     wrench = F[:, :6]
     if payload is not None:

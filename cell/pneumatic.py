@@ -73,9 +73,16 @@ from numpy.typing import NDArray
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.multibody.tree import RigidBody
-from pydrake.systems.framework import Context, LeafSystem
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    DiscreteValues,
+    LeafSystem,
+    OutputPort,
+    ValueProducer,
+)
 
 from cell.strip import Strip
 
@@ -192,18 +199,36 @@ class PneumaticGripper(LeafSystem):
 
     Input ports:
         strip_state: the strip model instance's state (plant.get_state_output_port(instance)).
-        body_poses: plant.get_body_poses_output_port() (only the gripper body is read).
-    Output ports:
-        forces: list of ExternallyAppliedSpatialForce (to the plant's applied spatial force
-            input).
+        body_poses (without ``plant``): plant.get_body_poses_output_port() (only the gripper
+            body is read).
+        plant_state (with ``plant``): plant.get_state_output_port() (the gripper's pose is
+            computed from its positions).
+    Output ports (connect EITHER the first two OR ``forces``, never both):
+        generalized_forces: the air forces on the strip's links as generalized forces, J^T F
+            (the plant's num_velocities(), zero outside the strip's velocities; to the plant's
+            applied generalized force input). Needs ``plant``.
+        gripper_force: list holding the suction's reaction on the gripper body (empty while
+            there is none; to the plant's applied spatial force input).
+        forces: the same forces as a list of ExternallyAppliedSpatialForce, one per loaded link
+            plus the gripper's reaction (the reference form; slower, it builds one Python
+            object per link and step).
 
     The air is on for t >= ``t_air_on_s`` (with the valve ramp), at gauge ``pressure_kpa``.
+
+    ``update_period_s``: None evaluates the forces from the current state whenever the plant
+    asks (every step, explicit in the step). A period > 0 computes them in a periodic discrete
+    update and holds them in state in between (a zero-order hold: the plant's step at t is
+    applied before the update at t, so a step uses forces at most ``period - time step`` old).
+    Not used by default: a 2 ms hold on a 1 ms plant made method D on material 4 at 150 kPa
+    (20 links, planar carrier) diverge 0.15 s after the air came on (the suction's gap
+    dependence is stiff for the light links; the explicit force needs the step's own state).
     """
 
     def __init__(
         self, *, strip: Strip, gripper_body: RigidBody, X_GTc: RigidTransform,
         pressure_kpa: float, porous: bool, redirect: bool, t_air_on_s: float, duration_s: float,
         seed: int, constants: PneumaticConstants | None = None,
+        plant: MultibodyPlant | None = None, update_period_s: float | None = None,
     ) -> None:
         """
         Args:
@@ -218,6 +243,8 @@ class PneumaticGripper(LeafSystem):
             duration_s: length of the random vibration sequence (s); beyond it, it repeats.
             seed: vibration sequence seed.
             constants: the law's constants (default ``PneumaticConstants()``).
+            plant: the (finalised) plant; required for ``generalized_forces``.
+            update_period_s: see the class docstring (None: every evaluation).
         """
         super().__init__()
         c = constants or PneumaticConstants()
@@ -236,6 +263,8 @@ class PneumaticGripper(LeafSystem):
         self._X_GTc = X_GTc
         self._X_SW = strip.X_WS.inverse()
         self._R_WS = strip.X_WS.rotation().matrix()
+        self._ex = self._R_WS[:, 0].copy()
+        self._ez = self._R_WS[:, 2].copy()
         self._p_WS = strip.X_WS.translation()
         self._P = float(pressure_kpa)
         self._t_on = float(t_air_on_s)
@@ -247,19 +276,78 @@ class PneumaticGripper(LeafSystem):
         self._J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * c.face_radius_m)
         n_vib = int(np.ceil(duration_s * c.vibration_rate_hz)) + 1
         self._xi = np.random.default_rng(seed).standard_normal((n_vib, strip.num_links))
+        # Per-step constants; the suction law's (F_pl, g_c^2) are memoised per pressure
+        # (``_suction_law``: suction_force_N's arithmetic, hoisted out of the step).
+        self._ell = np.asarray(strip.lengths_m, dtype=np.float64)
+        self._half_t = 0.5 * strip.thickness_m
+        self._half_ell = 0.5 * self._ell
+        self._zero_nodes = np.zeros(strip.num_links + 1, dtype=np.complex128)
+        self._law_P = float("nan")
+        self._law = (0.0, 1.0)
         nq = strip.planar_joint.num_positions() + strip.num_actuators
+        self._nq = nq
         self.strip_state = self.DeclareVectorInputPort("strip_state", 2 * nq)
-        self.body_poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._plant = plant
+        self._gripper_body = gripper_body
+        if plant is None:
+            self.body_poses = self.DeclareAbstractInputPort(
+                "body_poses", AbstractValue.Make([RigidTransform()]))
+        else:
+            # The gripper's pose by forward kinematics in a private plant context: reading it
+            # from the plant's body-poses port would convert every body's pose to Python at
+            # every step.
+            self._plant_context = plant.CreateDefaultContext()
+            self._plant_nq = plant.num_positions()
+            self.plant_state = self.DeclareVectorInputPort(
+                "plant_state", plant.num_multibody_states())
+        self._cache = self.DeclareCacheEntry(
+            "air forces", ValueProducer(allocate=lambda: AbstractValue.Make(_NO_FORCES),
+                                        calc=self._calc_cache))
         self.forces = self.DeclareAbstractOutputPort(
             "forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces)
+        self._v_index = None
+        self._nv = 0
+        self._R_WS6 = np.kron(np.eye(2), self._R_WS)  # [tau; f] from S to W
+        if plant is not None:
+            self._nv = plant.num_velocities()
+            self._v_index = np.asarray(plant.GetVelocitiesFromArray(
+                strip.model_instance, np.arange(self._nv, dtype=np.float64))).astype(int)
+            if len(self._v_index) != nq:
+                raise ValueError("the strip's velocities do not match its positions")
+            self._gen_buffer = np.zeros(self._nv)
+        self._period = update_period_s if update_period_s and update_period_s > 0 else None
+        if self._period is not None:
+            self._held_gen = self.DeclareDiscreteState(max(self._nv, 1))
+            self._held_grip = self.DeclareDiscreteState(6)
+            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update_held)
+        self.generalized_forces: OutputPort
+        if self._v_index is not None:
+            if self._period is not None:
+                self.generalized_forces = self.DeclareStateOutputPort(
+                    "generalized_forces", self._held_gen)
+            else:
+                self.generalized_forces = self.DeclareVectorOutputPort(
+                    "generalized_forces", self._nv, self._calc_generalized)
+        self.gripper_force = self.DeclareAbstractOutputPort(
+            "gripper_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc_gripper_force)
 
     def pressure_at(self, t: float) -> float:
         """Supply pressure (kPa, gauge) at time t (law 7)."""
         if t < self._t_on:
             return 0.0
         return self._P * min(1.0, (t - self._t_on) / max(self._c.valve_ramp_s, 1e-9))
+
+    def _kinematics(self, q: FloatArray) -> tuple[NDArray[np.complex128], ...]:
+        """Planar kinematics in S's x-z plane as complex numbers x + i z: the links' unit
+        tangents e = exp(i phi), the nodes (N + 1) and the link centres (N)."""
+        e = np.exp(1j * np.cumsum(q[2:]))  # q[2] is the root link's angle, q[3:] the joints'
+        d = self._ell * e
+        nodes = self._zero_nodes.copy()
+        np.cumsum(d, out=nodes[1:])
+        nodes += q[0] + 1j * (q[1] + self._half_t)
+        return e, nodes, nodes[1:] - 0.5 * d
 
     def link_forces_S(self, q: FloatArray, X_SG: RigidTransform, t: float,
                       ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -268,93 +356,180 @@ class PneumaticGripper(LeafSystem):
         Returns:
             (suction (N, 2), jet + vibration (N, 2), link centres (N, 2)), N, m.
         """
+        e, _, centres = self._kinematics(np.asarray(q, dtype=np.float64))
+        suction, jet = self._link_forces(e, centres, X_SG, t)
+
+        def xz(w: NDArray[np.complex128]) -> FloatArray:
+            return np.column_stack((w.real, w.imag))
+
+        return xz(suction), xz(jet), xz(centres)
+
+    def _suction_law(self, P: float) -> tuple[float, float]:
+        """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised."""
+        if self._law_P != P:
+            c = self._c
+            Q = supply_flow_m3_per_s(P, c)
+            self._law = (c.suction_scale * plateau_force_N(P, c) * self._porous,
+                         c.rho_air_kg_per_m3 * Q * Q / (8.0 * np.pi**2 * c.inner_radius_m**2
+                                                        * P * 1e3))
+            self._law_P = P
+        return self._law
+
+    def _link_forces(self, e: NDArray[np.complex128], centres: NDArray[np.complex128],
+                     X_SG: RigidTransform, t: float,
+                     ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+        """(suction, jet + vibration) on each link, complex x + i z in S (laws 2-7)."""
         c, strip = self._c, self._strip
         n_links = strip.num_links
-        suction = np.zeros((n_links, 2))
-        jet = np.zeros((n_links, 2))
+        suction = np.zeros(n_links, dtype=np.complex128)
+        jet = np.zeros(n_links, dtype=np.complex128)
         P = self.pressure_at(t)
-        phi = np.cumsum(np.concatenate(([q[2]], q[3:])))
-        cos, sin = np.cos(phi), np.sin(phi)
-        ell = strip.lengths_m
-        nx = q[0] + np.concatenate(([0.0], np.cumsum(ell * cos)))
-        nz = q[1] + 0.5 * strip.thickness_m + np.concatenate(([0.0], np.cumsum(ell * sin)))
-        cx, cz = 0.5 * (nx[:-1] + nx[1:]), 0.5 * (nz[:-1] + nz[1:])
-        centres = np.column_stack((cx, cz))
         if P <= 0.0:
-            return suction, jet, centres
+            return suction, jet
         X_STc = X_SG @ self._X_GTc
         R = X_STc.rotation().matrix()
         p = X_STc.translation()
-        xT0, xT1, nT0, nT1 = R[0, 0], R[2, 0], R[0, 2], R[2, 2]
-        rx, rz = cx - p[0], cz - p[2]
-        s = rx * xT0 + rz * xT1
-        z = rx * nT0 + rz * nT1
+        uT = complex(R[0, 0], R[2, 0])  # x_T in S's x-z
+        nT = complex(R[0, 2], R[2, 2])  # z_T (out of the face)
+        rel = centres - complex(p[0], p[2])
+        s = (rel * uT.conjugate()).real
+        z = (rel * nT.conjugate()).real
         Rf = c.face_radius_m
         abs_s = np.abs(s)
         inside = (abs_s < Rf) & (z > -strip.thickness_m)
-        ii = np.flatnonzero(inside)
-        if ii.size:
-            h = z[ii] - 0.5 * strip.thickness_m
-            F = suction_force_N(h, P, c) * self._porous
+        if inside.any():
+            ii = np.flatnonzero(inside)
+            F_pl, gc2 = self._suction_law(P)
+            g = np.maximum(z[ii] - 0.5 * strip.thickness_m, 0.0) + c.grid_standoff_m
+            F = F_pl / (1.0 + g * g / gc2)
             G = np.interp(s[ii], self._s_tab, self._G_tab)
-            mag = F * G * np.abs(cos[ii] * xT0 + sin[ii] * xT1) * ell[ii]
-            suction[ii, 0] = -mag * nT0
-            suction[ii, 1] = -mag * nT1
+            mag = F * G * np.abs((e[ii] * uT.conjugate()).real) * self._ell[ii]
+            suction[ii] = -mag * nT
         if self._jet_scale > 0.0:
             d = abs_s - Rf
-            half = 0.5 * ell * np.abs(cos * nT0 + sin * nT1)
+            half = self._half_ell * np.abs((e * nT.conjugate()).real)
             b = c.exit_gap_m + 2.0 * c.jet_spread_tan * np.maximum(d, 0.0)
             zc = 0.5 * c.exit_gap_m
             overlap = np.minimum(z + half, zc + 0.5 * b) - np.maximum(z - half, zc - 0.5 * b)
-            hh = np.flatnonzero((d >= 0.0) & (overlap > 0.0))
-            if hh.size:
+            hit = (d >= 0.0) & (overlap > 0.0)
+            if hit.any():
+                hh = np.flatnonzero(hit)
                 ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens (choked)
                 J = self._jet_scale * self._J0 * ramp * ramp * Rf / (Rf + d[hh])
                 drag = 0.5 * c.drag_coefficient * J / b[hh] * strip.width_m * overlap[hh]
-                sign = np.sign(s[hh])
                 k = int(t * c.vibration_rate_hz) % self._xi.shape[0]
                 fluct = c.turbulence_intensity * drag * self._xi[k, hh]
-                jet[hh, 0] = drag * sign * xT0 - fluct * sin[hh]
-                jet[hh, 1] = drag * sign * xT1 + fluct * cos[hh]
-        return suction, jet, centres
+                # along the jet (+-x_T) and normal to the link (i e = (-sin, cos))
+                jet[hh] = drag * np.sign(s[hh]) * uT + fluct * 1j * e[hh]
+        return suction, jet
 
-    def _calc_forces(self, context: Context, output: AbstractValue) -> None:
+    def _calc_cache(self, context: Context, value: AbstractValue) -> None:
+        """Everything the outputs need, once per context change: the link forces (S x-z), the
+        strip's generalized forces and the suction's reaction on the gripper (W)."""
         t = context.get_time()
         if t < self._t_on:
+            value.set_value(_NO_FORCES)
+            return
+        q = cast(FloatArray, self.strip_state.Eval(context))[: self._nq]
+        X_WG = self._gripper_pose(context)
+        e, nodes, centres = self._kinematics(q)
+        suction, jet = self._link_forces(e, centres, self._X_SW @ X_WG, t)
+        f = suction + jet if self._jet_scale > 0.0 else suction
+        # J^T F of the planar chain: the root's (x_S, z_S) take the sum of the forces, the root
+        # angle and joint j (about -y_S at node j, positive lifting) the moment of the forces
+        # on links j ... N-1 about node j, sum Im(conj(c - n_j) f) = (c_x - n_x) f_z - ...
+        F = np.cumsum(f[::-1])[::-1]
+        M = np.cumsum((centres.conjugate() * f).imag[::-1])[::-1]
+        gen = np.empty(self._nq)
+        gen[0] = F[0].real
+        gen[1] = F[0].imag
+        gen[2:] = M - (nodes[:-1].conjugate() * F).imag
+        reaction = None
+        if suction.any():
+            # The reaction -suction at the link centres (y_S = 0), about the gripper's origin
+            # (at y_S = y_G), in S, then in W.
+            F_G = -complex(suction.sum())
+            r_S = self._X_SW.multiply(X_WG.translation())
+            m_y = -float((suction * (centres - complex(r_S[0], r_S[2])).conjugate()).imag.sum())
+            ry = -r_S[1]
+            reaction = self._R_WS6 @ np.array([ry * F_G.imag, -m_y, -ry * F_G.real,
+                                               F_G.real, 0.0, F_G.imag])
+        value.set_value(_AirForces(f, gen, reaction))
+
+    def _gripper_pose(self, context: Context) -> RigidTransform:
+        if self._plant is None:
+            return cast(list, self.body_poses.Eval(context))[self._gripper_ordinal]
+        x = cast(FloatArray, self.plant_state.Eval(context))
+        self._plant.SetPositions(self._plant_context, x[: self._plant_nq])
+        return self._plant.EvalBodyPoseInWorld(self._plant_context, self._gripper_body)
+
+    def _calc_generalized(self, context: Context, output: BasicVector) -> None:
+        air = cast(_AirForces, self._cache.Eval(context))
+        v = self._gen_buffer  # zero outside the strip's velocities; SetFromVector copies it
+        if air.gen is None:
+            v[self._v_index] = 0.0
+        else:
+            v[self._v_index] = air.gen
+        output.SetFromVector(v)
+
+    def _update_held(self, context: Context, state: DiscreteValues) -> None:
+        air = cast(_AirForces, self._cache.Eval(context))
+        v = np.zeros(self._nv)
+        if air.gen is not None and self._v_index is not None:
+            v[self._v_index] = air.gen
+        state.get_mutable_vector(self._held_gen).SetFromVector(v)
+        state.get_mutable_vector(self._held_grip).SetFromVector(
+            np.zeros(6) if air.reaction is None else air.reaction)
+
+    def _calc_gripper_force(self, context: Context, output: AbstractValue) -> None:
+        if self._period is not None:
+            w = context.get_discrete_state(self._held_grip).value()
+            if not np.any(w):
+                output.set_value([])
+                return
+        else:
+            air = cast(_AirForces, self._cache.Eval(context))
+            if air.reaction is None:
+                output.set_value([])
+                return
+            w = air.reaction
+        ef = self._gripper_template
+        ef.F_Bq_W = SpatialForce(w[:3], w[3:])
+        output.set_value([ef])
+
+    def _calc_forces(self, context: Context, output: AbstractValue) -> None:
+        air = cast(_AirForces, self._cache.Eval(context))
+        if air.total is None:
             output.set_value([])
             return
-        x = np.asarray(self.strip_state.Eval(context))
-        q = x[: len(x) // 2]
-        X_WG = cast(list, self.body_poses.Eval(context))[self._gripper_ordinal]
-        suction, jet, centres = self.link_forces_S(q, self._X_SW @ X_WG, t)
-        total = suction + jet
+        total = np.column_stack((air.total.real, air.total.imag))
         active = np.flatnonzero(np.abs(total).sum(axis=1) > 0.0)
-        if active.size == 0:
-            output.set_value([])
-            return
-        ex, ez = self._R_WS[:, 0], self._R_WS[:, 2]
+        ex, ez = self._ex, self._ez
         f_W = total[active, 0:1] * ex + total[active, 1:2] * ez
         forces = []
         for k, i in enumerate(active):
             ef = self._templates[i]
             ef.F_Bq_W = SpatialForce(_ZERO3, f_W[k])
             forces.append(ef)
-        # Reaction of the suction on the gripper, at the gripper's origin.
-        fs = -suction[active]
-        if np.any(fs):
-            f_G_W = ex * fs[:, 0].sum() + ez * fs[:, 1].sum()
-            p_W = self._p_WS + centres[active, 0:1] * ex + centres[active, 1:2] * ez
-            fs_W = fs[:, 0:1] * ex + fs[:, 1:2] * ez
-            r = p_W - X_WG.translation()[None, :]
-            tau = np.array([
-                (r[:, 1] * fs_W[:, 2] - r[:, 2] * fs_W[:, 1]).sum(),
-                (r[:, 2] * fs_W[:, 0] - r[:, 0] * fs_W[:, 2]).sum(),
-                (r[:, 0] * fs_W[:, 1] - r[:, 1] * fs_W[:, 0]).sum(),
-            ])
+        if air.reaction is not None:
             ef = self._gripper_template
-            ef.F_Bq_W = SpatialForce(tau, f_G_W)
+            ef.F_Bq_W = SpatialForce(air.reaction[:3], air.reaction[3:])
             forces.append(ef)
         output.set_value(forces)
+
+
+@dataclass(frozen=True)
+class _AirForces:
+    """The cached air forces: per link, complex x + i z in S (None: air off), the strip's
+    generalized forces (instance order) and the gripper's reaction wrench in W [tau; f] about
+    its origin (None: no suction)."""
+
+    total: NDArray[np.complex128] | None
+    gen: FloatArray | None
+    reaction: FloatArray | None
+
+
+_NO_FORCES = _AirForces(None, None, None)
 
 
 _ZERO3 = np.zeros(3)
