@@ -133,14 +133,19 @@ def _solve_once(
     result = Solve(prog)
     q_sol = result.GetSolution(q)
     plant.SetPositions(plant_context, q_sol)
-    X = frame.CalcPoseInWorld(plant_context)
-    pos_err = float(np.linalg.norm(np.asarray(X.translation()) - np.asarray(p)))
-    rot_err = float(X.rotation().InvertAndCompose(X_WT.rotation()).ToAngleAxis().angle())
+    pos_err, rot_err = pose_error(frame.CalcPoseInWorld(plant_context), X_WT)
     dist = min_distance(cell, root_context, q_sol)
     ok = bool(result.is_success()) and pos_err <= 2 * position_tolerance_m \
         and rot_err <= 2 * orientation_tolerance_rad and dist >= min_distance_m - 1e-4
     return IkResult(success=ok, q=q_sol, position_error_m=pos_err, orientation_error_rad=rot_err,
                     min_distance_m=dist)
+
+
+def pose_error(X: RigidTransform, X_desired: RigidTransform) -> tuple[float, float]:
+    """Position error (m) and rotation angle between the two orientations (rad)."""
+    dp = np.asarray(X.translation()) - np.asarray(X_desired.translation())
+    angle = X.rotation().InvertAndCompose(X_desired.rotation()).ToAngleAxis().angle()
+    return float(np.linalg.norm(dp)), float(angle)
 
 
 def waypoint_pose(row) -> RigidTransform:

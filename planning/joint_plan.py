@@ -43,7 +43,7 @@ from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory
 
-from cell.ik import solve_tcp_ik, waypoint_pose
+from cell.ik import pose_error, solve_tcp_ik, waypoint_pose
 from cell.station import Cell
 from planning.errors import InputError
 
@@ -355,9 +355,7 @@ def plan_lift(
         else:
             T_min = travel[-1] / ((1.0 - RAMP_FRACTION) * max_tcp_speed_m_per_s)
             T_max = 600.0
-        T_guess = max(T_min, _feasible_duration(guess, v_hi, a_hi))
-        if duration_s > 0:
-            T_guess = T_min
+        T_guess = T_min if duration_s > 0 else max(T_min, _feasible_duration(guess, v_hi, a_hi))
 
         t_opt = time.perf_counter()
         traj, n_solves = _optimise_segment(
@@ -374,8 +372,8 @@ def plan_lift(
         q_prev = np.asarray(traj.value(traj.end_time())).ravel()
 
     return JointPlan(joint_names=cell.robot_joint_names(), segments=segments,
-                     waypoints=waypoints.reset_index(
-        drop=True), tcp=tcp, timing=timing, solves=solves)
+                     waypoints=waypoints.reset_index(drop=True), tcp=tcp, timing=timing,
+                     solves=solves)
 
 
 def _snopt_options() -> SolverOptions:
@@ -398,10 +396,7 @@ def _tcp_errors(cell: Cell, frame, plant_context, traj: BsplineTrajectory, wp: p
     ori = np.empty(len(wp))
     for j, row in enumerate(wp.itertuples()):
         plant.SetPositions(plant_context, np.asarray(traj.value(float(s_wp[j]) * T)).ravel())
-        X = frame.CalcPoseInWorld(plant_context)
-        X_d = waypoint_pose(row)
-        pos[j] = np.linalg.norm(np.asarray(X.translation()) - np.asarray(X_d.translation()))
-        ori[j] = X.rotation().InvertAndCompose(X_d.rotation()).ToAngleAxis().angle()
+        pos[j], ori[j] = pose_error(frame.CalcPoseInWorld(plant_context), waypoint_pose(row))
     return pos, ori
 
 

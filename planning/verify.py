@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from cell.ik import waypoint_pose
+from cell.ik import pose_error, waypoint_pose
 from cell.station import Cell
 from planning.joint_plan import ROTATION_ARM_M, JointPlan
 
@@ -82,10 +82,7 @@ def verify_plan(
     d_table, d_any = np.empty(n), np.empty(n)
     for i, row in enumerate(plan.waypoints.itertuples()):
         plant.SetPositions(ctx, plan.derivative(float(t_wp[i])))
-        X = frame.CalcPoseInWorld(ctx)
-        X_d = waypoint_pose(row)
-        pos_err[i] = np.linalg.norm(np.asarray(X.translation()) - np.asarray(X_d.translation()))
-        ori_err[i] = X.rotation().InvertAndCompose(X_d.rotation()).ToAngleAxis().angle()
+        pos_err[i], ori_err[i] = pose_error(frame.CalcPoseInWorld(ctx), waypoint_pose(row))
         query: Any = cell.scene_graph.get_query_output_port().Eval(sg_ctx)
         inspector = query.inspector()
         pairs = query.ComputeSignedDistancePairwiseClosestPoints(0.1)
