@@ -9,11 +9,11 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from cell.cli import figures_cmd, path_cmd, plan_cmd, show_cmd, simulate_cmd
+from cell.cli import figures_cmd, path_cmd, plan_cmd, pressure_cmd, show_cmd, simulate_cmd
 from cell.cli.common import EXIT_BAD_INPUT, OneLineParser, fail
 from planning.errors import InputError
 
-COMMANDS = (path_cmd, figures_cmd, show_cmd, plan_cmd, simulate_cmd)
+COMMANDS = (path_cmd, figures_cmd, show_cmd, plan_cmd, simulate_cmd, pressure_cmd)
 
 
 def build_parser() -> OneLineParser:

@@ -1,0 +1,137 @@
+"""``dexlift pressure``: the minimum supply pressure per material and method (paper Fig. 11)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from cell.cli.common import EXIT_OK
+from cell.cli.scenario_args import add_scenario_arguments, scenario_from_args
+from cell.io import write_with
+from cell.scenario import save_resolved
+from planning.errors import InputError
+
+PAPER_A_OVER_D_PCT = {1: 35.0, 2: 19.0, 3: 76.0, 4: 65.0}
+"""The paper's method A over method D (Sec. III): 35 %, 19 %, 76 %, 65 %."""
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "pressure", help="minimum supply pressure per material and method (Fig. 11)",
+        description="Finds the least supply pressure at which the method lifts the material in "
+                    "every trial (the paper's protocol, or the same criterion by bisection), "
+                    "with the quasi-static estimate beside it; writes results.csv and a "
+                    "Fig. 11-style bar chart next to it.")
+    p.add_argument("--material", default="all", help="1, 2, 3, 4 or all")
+    p.add_argument("--method", default="all", help="A, B, C, D or all")
+    p.add_argument("--protocol", choices=["paper", "bisect"], default="bisect")
+    p.add_argument("--trials", type=int, default=10,
+                   help="confirmation trials after a first success (default 10, the paper's)")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:port)")
+    p.add_argument("--links", type=int, default=20, help="strip links (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="base seed of the trials")
+    p.add_argument("--model", choices=["simulation", "quasi-static"], default="simulation",
+                   help="judge each trial by a simulated lift (default) or by the quasi-static "
+                        "model (a fast preview)")
+    add_scenario_arguments(p)
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="results.csv")
+    p.set_defaults(run=run)
+
+
+def _choices(text: str, accepted: list, field: str, cast=str) -> list:
+    if text == "all":
+        return accepted
+    try:
+        value = cast(text)
+    except ValueError:
+        value = None
+    if value not in accepted:
+        raise InputError(field, "one of " + ", ".join(map(str, accepted)) + " or all", text)
+    return [value]
+
+
+def study_table(results, estimates):
+    import pandas as pd
+
+    rows = []
+    by = {(r.material, r.method): r for r in results}
+    for r in results:
+        a, d = by.get((r.material, "A")), by.get((r.material, "D"))
+        predicted = (100.0 * (a.p_min_kpa / d.p_min_kpa - 1.0)
+                     if a is not None and d is not None and d.p_min_kpa > 0 else float("nan"))
+        rows.append({
+            "material": r.material, "method": r.method, "p_min_kpa": r.p_min_kpa,
+            "runs": r.runs, "protocol": r.protocol, "p0_kpa": r.p0_kpa,
+            "quasi_static_kpa": estimates[(r.material, r.method)],
+            "paper_A_over_D_pct": PAPER_A_OVER_D_PCT[r.material],
+            "predicted_A_over_D_pct": predicted, "wall_s": r.wall_s,
+        })
+    return pd.DataFrame(rows).sort_values(["material", "method"]).reset_index(drop=True)
+
+
+def bar_chart(table, title: str):
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8.0, 4.2), layout="constrained")
+    ax = fig.subplots()
+    materials = sorted(table.material.unique())
+    methods = ["A", "B", "C", "D"]
+    width = 0.2
+    for j, m in enumerate(methods):
+        sub = table[table.method == m].set_index("material")
+        xs = [i + (j - 1.5) * width for i in range(len(materials))]
+        vals = [sub.p_min_kpa.get(n, np.nan) for n in materials]
+        ax.bar(xs, vals, width, label=f"method {m} (simulated)")
+        ax.plot(xs, [sub.quasi_static_kpa.get(n, np.nan) for n in materials], "k_", ms=14,
+                label="quasi-static estimate" if j == 0 else None)
+    ax.set_xticks(range(len(materials)), [f"no. {n}" for n in materials])
+    ax.set_ylabel("minimum supply pressure (kPa)")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    return fig
+
+
+def run(args: argparse.Namespace) -> int:
+    from cell.pressure_study import TRIALS, make_executor, search_task
+    from cell.quasi_static import estimates as quasi_static
+    from planning.materials import table1
+
+    materials = _choices(args.material, [1, 2, 3, 4], "--material", int)
+    methods = _choices(args.method, ["A", "B", "C", "D"], "--method")
+    if args.trials < 0:
+        raise InputError("--trials", "an integer >= 0", args.trials)
+    if args.workers < 1:
+        raise InputError("--workers", "an integer >= 1", args.workers)
+    if args.links < 2:
+        raise InputError("--links", "an integer >= 2", args.links)
+    if args.output.suffix != ".csv":
+        raise InputError("-o", "a file ending in .csv", str(args.output))
+    scenario = scenario_from_args(args)
+    estimates = quasi_static({n: table1()[n] for n in materials})
+    executor = make_executor(workers=args.workers, scheduler=args.scheduler)
+    jobs = [executor.submit(search_task, scenario, n, m, args.protocol, args.trials, args.links,
+                            args.seed, TRIALS[args.model]) for n in materials for m in methods]
+    results = []
+    tty = sys.stderr.isatty()
+    try:
+        for k, job in enumerate(jobs, 1):
+            results.append(job.result())
+            r = results[-1]
+            line = (f"[{k}/{len(jobs)}] material {r.material} method {r.method}: "
+                    f"{r.p_min_kpa:g} kPa ({r.runs} runs, {r.wall_s:.0f} s)")
+            print(("\r" if tty else "") + line, file=sys.stderr, end="\n")
+    finally:
+        executor.shutdown(wait=False, cancel_futures=True)
+    table = study_table(results, estimates)
+    write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    fig = bar_chart(table, f"Minimum supply pressure ({args.protocol}, {args.trials} "
+                    f"confirmations, {args.model}; cf. paper Fig. 11)")
+    png = args.output.with_suffix(".png")
+    write_with(png, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    save_resolved(scenario, args.output)
+    print(table.to_string(index=False))
+    return EXIT_OK
