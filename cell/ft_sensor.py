@@ -62,15 +62,25 @@ def quantise(wrench: FloatArray, spec: Nano17Spec | None = None) -> tuple[FloatA
     Returns:
         The reading and whether any channel was beyond its range.
     """
+    reading, saturated = quantise_many(np.asarray(wrench, dtype=np.float64)[None, :], spec)
+    return reading[0], bool(saturated[0])
+
+
+def quantise_many(wrenches: FloatArray, spec: Nano17Spec | None = None,
+                  ) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """``quantise`` for K wrenches at once: (K, 6) rows [Fx Fy Fz Tx Ty Tz].
+
+    Returns:
+        The readings (K, 6) and, per row, whether any channel was beyond its range.
+    """
     spec = spec or Nano17Spec()
-    f_range = np.asarray(spec.force_range_N)
-    f, tau = wrench[:3], wrench[3:]
-    saturated = bool(np.any(np.abs(f) > f_range) or np.any(np.abs(tau) > spec.torque_range_Nm))
-    f = np.clip(f, -f_range, f_range)
-    tau = np.clip(tau, -spec.torque_range_Nm, spec.torque_range_Nm)
-    f = np.round(f / spec.force_resolution_N) * spec.force_resolution_N
-    tau = np.round(tau / spec.torque_resolution_Nm) * spec.torque_resolution_Nm
-    return np.concatenate([f, tau]), saturated
+    W = np.asarray(wrenches, dtype=np.float64)
+    lim = np.concatenate([np.asarray(spec.force_range_N, dtype=np.float64),
+                          np.full(3, spec.torque_range_Nm)])
+    res = np.concatenate([np.full(3, spec.force_resolution_N),
+                          np.full(3, spec.torque_resolution_Nm)])
+    saturated = np.any(np.abs(W) > lim, axis=1)
+    return np.round(np.clip(W, -lim, lim) / res) * res, saturated
 
 
 class Nano17Sensor(LeafSystem):
@@ -87,7 +97,7 @@ class Nano17Sensor(LeafSystem):
 
     def __init__(self, *, plant: MultibodyPlant, t_tare_s: float, rate_hz: float =
                  DEFAULT_RATE_HZ, spec: Nano17Spec | None = None,
-                 payload_compensation: FloatArray | None = None) -> None:
+                 payload_compensation: FloatArray | None = None, quantised: bool = True) -> None:
         """
         Args:
             plant: the finalized plant holding ``nano17_sensing_joint``.
@@ -96,6 +106,9 @@ class Nano17Sensor(LeafSystem):
             spec: resolution and ranges.
             payload_compensation: optional (6,) wrench subtracted from every reading instead
                 of the tare (e.g. the gripper's weight in the sensor frame).
+            quantised: False reports the tared wrench as is (no rounding, no range check:
+                ``saturated`` stays 0), for callers that quantise the samples afterwards
+                (``cell.lift_sim``: after the payload compensation, in one batch).
         """
         super().__init__()
         # The reaction port holds one entry per existing joint, in JointIndex order: once joints
@@ -106,6 +119,7 @@ class Nano17Sensor(LeafSystem):
             int(joint_index))
         self._t_tare = float(t_tare_s)
         self._spec = spec or Nano17Spec()
+        self._quantised = bool(quantised)
         self._payload = None if payload_compensation is None else \
             np.asarray(payload_compensation, dtype=float)
         self.period_s = 1.0 / rate_hz
@@ -136,8 +150,15 @@ class Nano17Sensor(LeafSystem):
     def _calc_wrench(self, context: Context, output: BasicVector) -> None:
         x = context.get_discrete_state(self._state).value()
         bias = self._payload if self._payload is not None else x[6:12]
-        reading, saturated = quantise(x[:6] - bias, self._spec)
-        output.SetFromVector(np.concatenate([reading, [float(saturated), x[12]]]))
+        out = np.empty(8)
+        if self._quantised:
+            out[:6], saturated = quantise(x[:6] - bias, self._spec)
+            out[6] = float(saturated)
+        else:
+            out[:6] = x[:6] - bias
+            out[6] = 0.0
+        out[7] = x[12]
+        output.SetFromVector(out)
 
 
 def payload_wrench(mass_kg: float, p_SC_S: FloatArray, R_WS: FloatArray,

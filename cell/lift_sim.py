@@ -74,7 +74,7 @@ from cell.ft_sensor import (
     Nano17Sensor,
     Nano17Spec,
     payload_wrench,
-    quantise,
+    quantise_many,
 )
 from cell.pneumatic import PneumaticConstants, PneumaticGripper
 from cell.strip import Strip, add_strip, set_friction
@@ -489,12 +489,10 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
 
     period = 1.0 / sample_rate_hz
     t_tare = schedule.t_air_on_s - period
-    sensor = Nano17Sensor(plant=plant, t_tare_s=max(t_tare, 0.0),
-                                            rate_hz=sample_rate_hz,
-                                            spec=Nano17Spec(force_resolution_N=1e-12,
-                                                            torque_resolution_Nm=1e-12,
-                                                            force_range_N=(1e9,) * 3,
-                                                            torque_range_Nm=1e9))
+    # The sensor reports the tared wrench unquantised: ``_samples`` compensates the payload and
+    # then quantises all samples at once.
+    sensor = Nano17Sensor(plant=plant, t_tare_s=max(t_tare, 0.0), rate_hz=sample_rate_hz,
+                          quantised=False)
     builder.AddSystem(sensor)
     builder.Connect(plant.get_reaction_forces_output_port(), sensor.reaction_forces)
     nx = plant.num_multibody_states()
@@ -672,9 +670,8 @@ def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
         W0 = payload_wrench(payload[0], payload[1], R_WSensor[k_tare])
         for k in range(len(t)):
             wrench[k] -= payload_wrench(payload[0], payload[1], R_WSensor[k]) - W0
-    for k in range(len(t)):
-        wrench[k], sat = quantise(wrench[k], spec)
-        F[k, 6] = float(sat)
+    F[:, :6], sat = quantise_many(wrench, spec)
+    F[:, 6] = sat
     df = pd.DataFrame({
         "t_s": t, "stage": schedule.stage(t),
         "Fx_N": F[:, 0], "Fy_N": F[:, 1], "Fz_N": F[:, 2],
