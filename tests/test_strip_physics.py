@@ -187,3 +187,22 @@ def test_t2_in_the_cell_keeps_lying_part_and_angle() -> None:
         alpha_t = np.rad2deg(float(catenary.solve(min(z1, L), length_m=L,
                                                   k=m.k_covering).alpha_rad[0]))
         assert abs(row["alpha_A_deg"] - alpha_t) < 5.0, (frac, row["alpha_A_deg"], alpha_t)
+
+
+def test_generalized_air_forces_equal_the_per_link_spatial_forces(monkeypatch) -> None:
+    """The fast path (J^T F on the generalized-force input) against the reference (one
+    ExternallyAppliedSpatialForce per link): the same run, the same samples."""
+    import cell.lift_sim as lift_sim
+
+    m = material(2)
+    base = lift_path("T2", strip_length_m=m.length_m, k=m.k_covering, thickness_m=m.thickness_m)
+    short = LiftPath(method="T2", tcp="shifted", waypoints=base.waypoints.iloc[:40])
+    runs = {}
+    for output in ("generalized", "spatial"):
+        monkeypatch.setattr(lift_sim, "AIR_FORCE_OUTPUT", output)
+        runs[output] = simulate_lift(material=m, method="C", pressure_kpa=150.0, num_links=12,
+                                     path=short, hold_s=0.1, grasp_s=0.3, seed=3).samples
+    a, b = runs["generalized"], runs["spatial"]
+    assert len(a) == len(b) > 100
+    for col in ("Fx_N", "Fz_N", "Ty_Nm", "free_end_x_m", "z_m"):
+        np.testing.assert_allclose(a[col], b[col], atol=1e-6, err_msg=col)
