@@ -79,6 +79,7 @@ from cell.ft_sensor import (
 from cell.pneumatic import PneumaticConstants, PneumaticGripper
 from cell.strip import Strip, add_strip, set_friction
 from models import PACKAGE_XML
+from planning.errors import NoResultError
 from planning.geometry import StripPlacement
 from planning.materials import GRAVITY_M_PER_S2, Material
 from planning.paths import LiftPath, lift_path
@@ -110,7 +111,7 @@ DIVERGENCE_SPEED_M_PER_S = 50.0
 """Any strip or carrier generalized velocity beyond this (m/s or rad/s) counts as a blow-up."""
 
 
-class SimulationDivergedError(RuntimeError):
+class SimulationDivergedError(NoResultError):
     """The simulation produced non-finite or exploding states."""
 
 

@@ -127,8 +127,16 @@ class _Trials:
     def __call__(self, pressure: float, i: int) -> bool:
         key = (pressure, i)
         if key not in self.cache:
+            from cell.lift_sim import SimulationDivergedError
+
             t0 = time.perf_counter()
-            held = self.trial(*self.args, pressure, self.base_seed + i, self.num_links)
+            seed = self.base_seed + i
+            try:
+                held = self.trial(*self.args, pressure, seed, self.num_links)
+            except SimulationDivergedError as err:
+                raise SimulationDivergedError(
+                    f"trial of material {self.args[1]}, method {self.args[2]} at {pressure:g} kPa "
+                    f"(seed {seed}) diverged: {err}") from None
             self.cache[key] = held
             self.log.append((pressure, self.base_seed + i, held, time.perf_counter() - t0))
         return self.cache[key]

@@ -23,6 +23,11 @@ class InputError(ValueError):
         super().__init__(" ".join(message.split()))
 
 
+class NoResultError(RuntimeError):
+    """A solve or simulation that gave no trustworthy result (no feasible plan, a diverged
+    simulation). The command line prints it on one line and exits with status 1."""
+
+
 def parse_yaml(text: str, field: str, got: Any = None) -> Any:
     """``yaml.safe_load(text)``; broken YAML is an InputError naming ``field`` and the line."""
     import yaml

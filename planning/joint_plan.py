@@ -45,7 +45,7 @@ from pydrake.trajectories import BsplineTrajectory
 
 from cell.ik import pose_error, solve_tcp_ik, waypoint_pose
 from cell.station import Cell
-from planning.errors import InputError
+from planning.errors import InputError, NoResultError
 
 LIMIT_MARGIN = 0.99
 """The optimisation's joint bounds are this fraction of the plant's limits."""
@@ -54,12 +54,15 @@ ROTATION_ARM_M = 0.050
 """Lever that converts a TCP rotation into travel (m): the face's diameter D."""
 
 
-class PlanningError(RuntimeError):
+class PlanningError(NoResultError):
     """No feasible plan; ``report`` says where it failed."""
 
-    def __init__(self, message: str, report: dict):
+    def __init__(self, message: str, report: dict | None = None):
         super().__init__(message)
-        self.report = report
+        self.report = report or {}
+
+    def __reduce__(self):  # picklable across process pools
+        return (PlanningError, (str(self), self.report))
 
 
 @dataclass

@@ -109,3 +109,24 @@ def test_simulated_search_protocols_agree():
     bisect = search_task(scenario, 2, "D", "bisect", 1, 20, 0)
     assert paper.p_min_kpa == bisect.p_min_kpa
     print(f"material 2, D: {paper.p_min_kpa} kPa; runs paper {paper.runs}, bisect {bisect.runs}")
+
+
+def test_a_diverged_trial_stops_the_search_naming_it():
+    from cell.lift_sim import SimulationDivergedError
+
+    def diverging(scenario, number, method, pressure, seed, links):
+        if pressure > 60:
+            raise SimulationDivergedError("non-finite state")
+        return False
+
+    with pytest.raises(SimulationDivergedError, match=r"material 2, method D at 65 kPa \(seed 0\)"):
+        search_task(load_scenario(), 2, "D", "paper", 10, 20, 0, diverging)
+
+
+def test_planning_error_survives_a_process_pool():
+    import pickle
+
+    from planning.joint_plan import PlanningError
+
+    err = pickle.loads(pickle.dumps(PlanningError("no plan", {"worst_waypoint": 3})))
+    assert str(err) == "no plan" and err.report == {"worst_waypoint": 3}

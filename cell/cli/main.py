@@ -10,8 +10,8 @@ import sys
 from collections.abc import Sequence
 
 from cell.cli import figures_cmd, path_cmd, plan_cmd, pressure_cmd, show_cmd, simulate_cmd
-from cell.cli.common import EXIT_BAD_INPUT, OneLineParser, fail
-from planning.errors import InputError
+from cell.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, OneLineParser, fail
+from planning.errors import InputError, NoResultError
 
 COMMANDS = (path_cmd, figures_cmd, show_cmd, plan_cmd, simulate_cmd, pressure_cmd)
 
@@ -37,6 +37,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.run(args))
     except InputError as err:
         return fail(prog, str(err), EXIT_BAD_INPUT)
+    except NoResultError as err:
+        # A solve or simulation that cannot give a trustworthy result: one line, nothing written.
+        return fail(prog, str(err), EXIT_FAILED)
     except KeyboardInterrupt:
         return fail(prog, "interrupted", 130)
 
