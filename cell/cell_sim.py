@@ -28,7 +28,7 @@ from cell.lift_sim import (
     TcpSchedule,
     _wire_and_run,
 )
-from cell.pneumatic import CALIBRATED_SUCTION_SCALE, PneumaticConstants
+from cell.pneumatic import PneumaticConstants, calibrated_constants
 from cell.robot_carrier import (
     RobotTiming,
     actuator_joint_names,
@@ -197,9 +197,7 @@ def simulate_cell_lift(
     grasp_s = sim.grasp_s if grasp_s is None else grasp_s
     hold_s = sim.hold_s if hold_s is None else hold_s
     sample_rate_hz = sim.sensor_rate_hz if sample_rate_hz is None else sample_rate_hz
-    if constants is None:
-        scale = CALIBRATED_SUCTION_SCALE
-        constants = PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+    constants = constants or calibrated_constants()
 
     if plan is None:
         from planning.lift_plan import plan_and_verify

@@ -394,10 +394,9 @@ def simulate_lift(
     trajectory, gripper_name = METHODS[method]
     placement = placement or StripPlacement()
     if constants is None:
-        from cell import pneumatic
+        from cell.pneumatic import calibrated_constants
 
-        scale = pneumatic.CALIBRATED_SUCTION_SCALE
-        constants = PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+        constants = calibrated_constants()
     carrier = carrier or PlanarCarrier()
     if path is None:
         path = lift_path(trajectory, strip_length_m=material.length_m, k=material.k_covering,

@@ -128,6 +128,12 @@ CALIBRATED_SUCTION_SCALE: float | None = 4.8724
 4.87 ok): the smallest scale, to 5 %, at which method D lifts material 2 at 105 kPa."""
 
 
+def calibrated_constants() -> PneumaticConstants:
+    """The constants with the calibrated suction scale (1.0 if not calibrated)."""
+    scale = CALIBRATED_SUCTION_SCALE
+    return PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+
+
 def supply_flow_m3_per_s(pressure_kpa: float, c: PneumaticConstants) -> float:
     """Volumetric supply flow Q at ambient density (law 1), m^3/s; 0 for P <= 0."""
     P = pressure_kpa * 1e3

@@ -34,8 +34,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from cell.pneumatic import (
-    CALIBRATED_SUCTION_SCALE,
     PneumaticConstants,
+    calibrated_constants,
     porous_factor,
     suction_force_N,
     supply_flow_m3_per_s,
@@ -49,9 +49,7 @@ P_MAX_KPA = 2000.0
 
 
 def _constants(constants: PneumaticConstants | None) -> PneumaticConstants:
-    if constants is not None:
-        return constants
-    return PneumaticConstants(suction_scale=CALIBRATED_SUCTION_SCALE or 1.0)
+    return constants or calibrated_constants()
 
 
 def holding_force_N(pressure_kpa: float, material: Material,

@@ -40,7 +40,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from planning.errors import InputError
+from planning.errors import InputError, finite_above
 
 FloatArray = NDArray[np.float64]
 
@@ -102,10 +102,7 @@ class CatenaryState:
 
 
 def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not np.isfinite(value) or value <= 0.0:
-        raise InputError(name, "a finite number > 0", value)
-    return value
+    return finite_above(name, float(value), 0.0)
 
 
 def solve(z1_m: ArrayLike, *, length_m: float, k: float, q_N_per_m: float = 1.0) -> CatenaryState:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 
@@ -21,6 +22,20 @@ class InputError(ValueError):
         if detail:
             message += f" ({detail})"
         super().__init__(" ".join(message.split()))
+
+
+def finite_above(name: str, value: float, bound: float) -> float:
+    """``value`` as a float if finite and > bound, else an InputError naming ``name``."""
+    if not math.isfinite(value) or value <= bound:
+        raise InputError(name, f"a finite number > {bound:g}", value)
+    return float(value)
+
+
+def finite_at_least(name: str, value: float, bound: float) -> float:
+    """``value`` as a float if finite and >= bound, else an InputError naming ``name``."""
+    if not math.isfinite(value) or value < bound:
+        raise InputError(name, f"a finite number >= {bound:g}", value)
+    return float(value)
 
 
 class NoResultError(RuntimeError):

@@ -44,6 +44,8 @@ import yaml
 from models import MODELS_DIR
 from planning import catenary
 from planning.errors import InputError
+from planning.errors import finite_above as _finite_above
+from planning.errors import finite_at_least as _finite_at_least
 from planning.geometry import StripPlacement, quaternion_WT
 
 Method = Literal["T1", "T2"]
@@ -130,18 +132,6 @@ class LiftPath:
 
     def __len__(self) -> int:
         return len(self.waypoints)
-
-
-def _finite_above(name: str, value: float, bound: float) -> float:
-    if not np.isfinite(value) or value <= bound:
-        raise InputError(name, f"a finite number > {bound:g}", value)
-    return float(value)
-
-
-def _finite_at_least(name: str, value: float, bound: float) -> float:
-    if not np.isfinite(value) or value < bound:
-        raise InputError(name, f"a finite number >= {bound:g}", value)
-    return float(value)
 
 
 def catenary_length(strip_length_m: float, gripper: GripperGeometry) -> float:
