@@ -108,7 +108,10 @@ AIR_UPDATE_PERIOD_S: float | None = None
 them between periodic updates (``cell.pneumatic.PneumaticGripper``)."""
 _DEFAULT: Any = object()
 DIVERGENCE_SPEED_M_PER_S = 50.0
-"""Any strip or carrier generalized velocity beyond this (m/s or rad/s) counts as a blow-up."""
+"""A blow-up: a translational generalized velocity beyond this (m/s), a robot or carrier joint
+rate beyond this (rad/s), or a strip joint rate beyond it divided by the strip's shortest link
+(rad/s: the speed that rate gives that link's far end). A 10 mm link snapping onto the grid
+turns at up to ~100 rad/s (1 m/s at its tip), which is physical, not a blow-up."""
 
 
 class SimulationDivergedError(NoResultError):
@@ -509,9 +512,8 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
     pc = plant.GetMyMutableContextFromRoot(root)
     _set_carrier_start(plant, pc, carrier_instance, q_des)
 
-    strip_v = slice(plant.num_positions(), nx)
     held_once = False
-    monitor = _make_monitor(plant, strip_v, nx)
+    monitor = _make_monitor(plant, divergence_limits(plant, strip))
     simulator.set_monitor(monitor)
     simulator.Initialize()
     try:
@@ -563,18 +565,31 @@ def _set_carrier_start(plant: MultibodyPlant, context: Context, instance: ModelI
     plant.SetPositions(context, q)
 
 
-def _make_monitor(plant: MultibodyPlant, v_slice: slice, nx: int) -> Callable:
+def divergence_limits(plant: MultibodyPlant, strip: Strip) -> FloatArray:
+    """Per generalized velocity, the magnitude that counts as a blow-up (``DIVERGENCE_SPEED``)."""
+    limits = np.full(plant.num_velocities(), DIVERGENCE_SPEED_M_PER_S)
+    rate = DIVERGENCE_SPEED_M_PER_S / float(np.min(strip.lengths_m))
+    limits[strip.planar_joint.velocity_start() + 2] = rate
+    for index in plant.GetJointIndices(strip.model_instance):
+        joint = plant.get_joint(index)
+        if isinstance(joint, RevoluteJoint):
+            limits[joint.velocity_start()] = rate
+    return limits
+
+
+def _make_monitor(plant: MultibodyPlant, v_limits: FloatArray) -> Callable:
     counter = [0]
+    nq = plant.num_positions()
 
     def monitor(root_context: Context) -> EventStatus:
         counter[0] += 1
         if counter[0] % 10:
             return EventStatus.DidNothing()
         x = plant.GetMyContextFromRoot(root_context).get_discrete_state(0).value()
-        if not np.all(np.isfinite(x)) or np.max(np.abs(x[v_slice])) > DIVERGENCE_SPEED_M_PER_S:
+        if not np.all(np.isfinite(x)) or np.any(np.abs(x[nq:]) > v_limits):
             raise SimulationDivergedError(
-                f"diverged at t = {root_context.get_time():.4f} s (non-finite or velocity > "
-                f"{DIVERGENCE_SPEED_M_PER_S:g})")
+                f"diverged at t = {root_context.get_time():.4f} s (non-finite state, or a "
+                f"velocity beyond {DIVERGENCE_SPEED_M_PER_S:g} m/s)")
         return EventStatus.DidNothing()
 
     return monitor
