@@ -91,7 +91,7 @@ METHODS: dict[str, tuple[str, str]] = {"A": ("T1", "g1"), "B": ("T1", "g2"),
                                        "C": ("T2", "g1"), "D": ("T2", "g2")}
 """Method -> (trajectory, gripper) (paper Sec. III)."""
 
-TIME_STEP_S = 1e-3
+TIME_STEP_S = 2e-3
 TABLE_TOP_Z_M = 0.803
 """Height of the covering's top above the table model's origin (models/table/README.md). The
 table is welded under the strip, centred on the strip's middle, with its covering top at the

@@ -288,6 +288,23 @@ class PneumaticGripper(LeafSystem):
         self._half_t = 0.5 * strip.thickness_m
         self._half_ell = 0.5 * self._ell
         self._zero_nodes = np.zeros(strip.num_links + 1, dtype=np.complex128)
+        self._n_links = strip.num_links
+        self._thickness = strip.thickness_m
+        self._Rf = c.face_radius_m
+        self._standoff = c.grid_standoff_m
+        self._exit_gap = c.exit_gap_m
+        self._spread = c.jet_spread_tan
+        self._zc = 0.5 * c.exit_gap_m
+        self._vib_rate = c.vibration_rate_hz
+        self._turbulence = c.turbulence_intensity
+        # law 5's drag at full pressure = drag_factor * overlap / (b (R + d))
+        self._drag_factor = (self._jet_scale * self._J0 * c.face_radius_m * 0.5
+                             * c.drag_coefficient * strip.width_m)
+        R_GTc = X_GTc.rotation().matrix()
+        self._R_GTc_xz = np.ascontiguousarray(R_GTc[:, [0, 2]])
+        self._p_GTc = X_GTc.translation().copy()
+        self._R_SW = self._X_SW.rotation().matrix()
+        self._p_SW = self._X_SW.translation().copy()
         self._law_P = float("nan")
         self._law = (0.0, 1.0)
         nq = strip.planar_joint.num_positions() + strip.num_actuators
@@ -382,51 +399,67 @@ class PneumaticGripper(LeafSystem):
         return self._law
 
     def _link_forces(self, e: NDArray[np.complex128], centres: NDArray[np.complex128],
-                     X_SG: RigidTransform, t: float,
+                     X_SG: RigidTransform | tuple[FloatArray, FloatArray], t: float,
                      ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-        """(suction, jet + vibration) on each link, complex x + i z in S (laws 2-7)."""
-        c, strip = self._c, self._strip
-        n_links = strip.num_links
+        """(suction, jet + vibration) on each link, complex x + i z in S (laws 2-7).
+
+        ``X_SG``: the gripper's pose in S, as a RigidTransform or as (R_SG (3, 3), p_SG (3,)).
+        The hot path: every array operation here runs once per plant step, so the arithmetic
+        is done on the few links each law can reach (suction: inside the footprint; jet:
+        outside it, within the jet's band), and the per-step constants are hoisted into
+        ``__init__``.
+        """
+        n_links = self._n_links
         suction = np.zeros(n_links, dtype=np.complex128)
         jet = np.zeros(n_links, dtype=np.complex128)
         P = self.pressure_at(t)
         if P <= 0.0:
             return suction, jet
-        X_STc = X_SG @ self._X_GTc
-        R = X_STc.rotation().matrix()
-        p = X_STc.translation()
-        uT = complex(R[0, 0], R[2, 0])  # x_T in S's x-z
-        nT = complex(R[0, 2], R[2, 2])  # z_T (out of the face)
+        if isinstance(X_SG, RigidTransform):
+            R_SG, p_SG = X_SG.rotation().matrix(), X_SG.translation()
+        else:
+            R_SG, p_SG = X_SG
+        # the classic TCP's x_T and z_T (out of the face) in S's x-z, and its origin
+        u = R_SG @ self._R_GTc_xz  # columns x_T, z_T
+        p = R_SG @ self._p_GTc + p_SG
+        uT = complex(u[0, 0], u[2, 0])
+        nT = complex(u[0, 1], u[2, 1])
         rel = centres - complex(p[0], p[2])
-        s = (rel * uT.conjugate()).real
-        z = (rel * nT.conjugate()).real
-        Rf = c.face_radius_m
+        s = rel.real * uT.real + rel.imag * uT.imag
+        z = rel.real * nT.real + rel.imag * nT.imag
         abs_s = np.abs(s)
-        inside = (abs_s < Rf) & (z > -strip.thickness_m)
-        if inside.any():
-            ii = np.flatnonzero(inside)
+        Rf = self._Rf
+        ii = np.flatnonzero((abs_s < Rf) & (z > -self._thickness))
+        if ii.size:
             F_pl, gc2 = self._suction_law(P)
-            g = np.maximum(z[ii] - 0.5 * strip.thickness_m, 0.0) + c.grid_standoff_m
-            F = F_pl / (1.0 + g * g / gc2)
-            G = np.interp(s[ii], self._s_tab, self._G_tab)
-            mag = F * G * np.abs((e[ii] * uT.conjugate()).real) * self._ell[ii]
+            g = np.maximum(z[ii] - self._half_t, 0.0) + self._standoff
+            ei = e[ii]
+            proj = np.abs(ei.real * uT.real + ei.imag * uT.imag)
+            mag = (F_pl * proj * self._ell[ii]) * np.interp(s[ii], self._s_tab, self._G_tab) \
+                / (1.0 + g * g / gc2)
             suction[ii] = -mag * nT
         if self._jet_scale > 0.0:
+            # candidates: outside the footprint and within the widest band the jet can have
+            # there (centre zc, half-width b/2, plus the link's half projection <= ell/2)
             d = abs_s - Rf
-            half = self._half_ell * np.abs((e * nT.conjugate()).real)
-            b = c.exit_gap_m + 2.0 * c.jet_spread_tan * np.maximum(d, 0.0)
-            zc = 0.5 * c.exit_gap_m
-            overlap = np.minimum(z + half, zc + 0.5 * b) - np.maximum(z - half, zc - 0.5 * b)
-            hit = (d >= 0.0) & (overlap > 0.0)
-            if hit.any():
-                hh = np.flatnonzero(hit)
-                ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens (choked)
-                J = self._jet_scale * self._J0 * ramp * ramp * Rf / (Rf + d[hh])
-                drag = 0.5 * c.drag_coefficient * J / b[hh] * strip.width_m * overlap[hh]
-                k = int(t * c.vibration_rate_hz) % self._xi.shape[0]
-                fluct = c.turbulence_intensity * drag * self._xi[k, hh]
-                # along the jet (+-x_T) and normal to the link (i e = (-sin, cos))
-                jet[hh] = drag * np.sign(s[hh]) * uT + fluct * 1j * e[hh]
+            cand = np.flatnonzero((d >= 0.0) & (np.abs(z - self._zc) <= self._half_ell
+                                                + 0.5 * self._exit_gap + self._spread * d))
+            if cand.size:
+                dc, zc_, ec = d[cand], z[cand], e[cand]
+                half = self._half_ell[cand] * np.abs(ec.real * nT.real + ec.imag * nT.imag)
+                b = self._exit_gap + 2.0 * self._spread * dc
+                overlap = (np.minimum(zc_ + half, self._zc + 0.5 * b)
+                           - np.maximum(zc_ - half, self._zc - 0.5 * b))
+                keep = overlap > 0.0
+                if keep.any():
+                    hh = cand[keep]
+                    ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens
+                    drag = (self._drag_factor * ramp * ramp) * overlap[keep] / (
+                        b[keep] * (Rf + dc[keep]))
+                    k = int(t * self._vib_rate) % self._xi.shape[0]
+                    fluct = self._turbulence * drag * self._xi[k, hh]
+                    # along the jet (+-x_T) and normal to the link (i e = (-sin, cos))
+                    jet[hh] = drag * np.sign(s[hh]) * uT + fluct * 1j * e[hh]
         return suction, jet
 
     def _calc_cache(self, context: Context, value: AbstractValue) -> None:
@@ -438,26 +471,29 @@ class PneumaticGripper(LeafSystem):
             return
         q = cast(FloatArray, self.strip_state.Eval(context))[: self._nq]
         X_WG = self._gripper_pose(context)
+        M = X_WG.GetAsMatrix34()
+        R_SG = self._R_SW @ M[:, :3]
+        p_SG = self._R_SW @ M[:, 3] + self._p_SW
         e, nodes, centres = self._kinematics(q)
-        suction, jet = self._link_forces(e, centres, self._X_SW @ X_WG, t)
+        suction, jet = self._link_forces(e, centres, (R_SG, p_SG), t)
         f = suction + jet if self._jet_scale > 0.0 else suction
         # J^T F of the planar chain: the root's (x_S, z_S) take the sum of the forces, the root
         # angle and joint j (about -y_S at node j, positive lifting) the moment of the forces
         # on links j ... N-1 about node j, sum Im(conj(c - n_j) f) = (c_x - n_x) f_z - ...
         F = np.cumsum(f[::-1])[::-1]
-        M = np.cumsum((centres.conjugate() * f).imag[::-1])[::-1]
+        M_n = np.cumsum((centres.conjugate() * f).imag[::-1])[::-1]
         gen = np.empty(self._nq)
         gen[0] = F[0].real
         gen[1] = F[0].imag
-        gen[2:] = M - (nodes[:-1].conjugate() * F).imag
+        gen[2:] = M_n - (nodes[:-1].conjugate() * F).imag
         reaction = None
-        if suction.any():
+        F_G = -complex(suction.sum())
+        if F_G != 0.0:
             # The reaction -suction at the link centres (y_S = 0), about the gripper's origin
             # (at y_S = y_G), in S, then in W.
-            F_G = -complex(suction.sum())
-            r_S = self._X_SW.multiply(X_WG.translation())
-            m_y = -float((suction * (centres - complex(r_S[0], r_S[2])).conjugate()).imag.sum())
-            ry = -r_S[1]
+            m_y = -float((suction * (centres - complex(p_SG[0], p_SG[2])).conjugate()
+                          ).imag.sum())
+            ry = -p_SG[1]
             reaction = self._R_WS6 @ np.array([ry * F_G.imag, -m_y, -ry * F_G.real,
                                                F_G.real, 0.0, F_G.imag])
         value.set_value(_AirForces(f, gen, reaction))

@@ -89,7 +89,7 @@ class SimulationSettings:
         hold_s: duration of the hold stage (s).
     """
 
-    time_step_s: float = 0.001
+    time_step_s: float = 0.002
     num_links: int = 50
     pressure_kpa: float = 150.0
     sensor_rate_hz: float = 500.0
