@@ -107,6 +107,9 @@ AIR_UPDATE_PERIOD_S: float | None = None
 """None: the air forces are evaluated from the current state at every step; a period > 0 holds
 them between periodic updates (``cell.pneumatic.PneumaticGripper``)."""
 _DEFAULT: Any = object()
+RELEASE_DELAY_S = 0.5
+"""With a pressure release (``release_tau_s``), the time the strip settles at the end
+pose at the set pressure before the pressure starts to fall (s)."""
 DIVERGENCE_SPEED_M_PER_S = 50.0
 """A blow-up: a translational generalized velocity beyond this (m/s), a robot or carrier joint
 rate beyond this (rad/s), or a strip joint rate beyond it divided by the strip's shortest link
@@ -357,6 +360,7 @@ def simulate_lift(
     stop_when_dropped: bool = False,
     compensate_payload: bool = False,
     sensor_spec: Nano17Spec | None = None,
+    release_tau_s: float | None = None,
 ) -> LiftResult:
     """Simulates grasp, lift and hold; returns the Nano17 samples and a summary.
 
@@ -383,6 +387,9 @@ def simulate_lift(
             from the plant) as the gripper turns (``ft_sensor.payload_wrench``), applied to
             the unquantised wrench before quantisation.
         sensor_spec: the sensor's resolution and ranges (default SI-25-0.25).
+        release_tau_s: if given, the supply pressure decays with this time constant (s) from
+            ``RELEASE_DELAY_S`` into the hold on (``cell.pneumatic``, ``release``): the column
+            ``supply_kpa`` then shows at which pressure the hold is lost (``held``).
 
     Returns:
         ``LiftResult``; ``samples`` columns: t_s, stage, Fx_N, Fy_N, Fz_N, Tx_Nm, Ty_Nm,
@@ -453,6 +460,7 @@ def simulate_lift(
         feedforward=carrier.feedforward(plant, handles), constants=constants,
         sample_rate_hz=sample_rate_hz, stop_when_dropped=stop_when_dropped,
         compensate_payload=compensate_payload, sensor_spec=sensor_spec,
+        release_tau_s=release_tau_s,
         meta={"material": material.label, "method": method, "pressure_kpa": pressure_kpa,
               "seed": seed, "num_links": num_links, "time_step_s": time_step_s,
               "suction_scale": constants.suction_scale, "tcp": path.tcp,
@@ -464,7 +472,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
                   gripper_name, gripper_body, nano, tcp_frame, X_GTc, schedule, q_des,
                   carrier_instance, feedforward, constants, sample_rate_hz, stop_when_dropped,
                   compensate_payload, sensor_spec, meta, ctx0, air_output=None,
-                  air_update_period_s=_DEFAULT) -> LiftResult:
+                  air_update_period_s=_DEFAULT, release_tau_s=None) -> LiftResult:
     """Connects the carrier's desired state, the air forces, the Nano17 and the logs; runs."""
     src = builder.AddSystem(TrajectorySource(q_des, output_derivative_order=1))
     builder.Connect(src.get_output_port(), plant.get_desired_state_input_port(
@@ -480,7 +488,9 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
         porous=material.porous, redirect=(gripper_name == "g2"), t_air_on_s=schedule.t_air_on_s,
         duration_s=schedule.t_end_s, seed=seed, constants=constants, plant=plant,
         update_period_s=AIR_UPDATE_PERIOD_S if air_update_period_s is _DEFAULT
-        else air_update_period_s)
+        else air_update_period_s,
+        release=None if release_tau_s is None else (
+            schedule.t_lift_end_s + RELEASE_DELAY_S, float(release_tau_s)))
     builder.AddSystem(air)
     builder.Connect(plant.get_state_output_port(strip.model_instance), air.strip_state)
     builder.Connect(plant.get_state_output_port(), air.plant_state)
@@ -545,6 +555,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
         payload = (m_p, np.asarray(p_com), tool)
     samples = _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
                        period, schedule, constants, payload, sensor_spec or Nano17Spec())
+    samples["supply_kpa"] = [air.pressure_at(t) for t in samples["t_s"].to_numpy()]
     summary = _summary(samples, schedule)
     lx = log_x.FindLog(root)
     keep = lx.sample_times() >= period - 1e-12
@@ -616,9 +627,10 @@ def _held_from(strip: Strip, q: FloatArray, X_SG: RigidTransform, X_GTc: RigidTr
 
 
 def _held_many(strip: Strip, Q: FloatArray, R_STc: FloatArray, p_STc: FloatArray,
-               radius: float) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
+               radius: float) -> tuple[NDArray[np.bool_], FloatArray, FloatArray, FloatArray]:
     """``_held_from`` for K samples at once: strip positions Q (K, nq), the classic TCP's
-    rotations R_STc (K, 3, 3) and positions p_STc (K, 3) in S."""
+    rotations R_STc (K, 3, 3) and positions p_STc (K, 3) in S; and the gripped edge's position
+    along the face's x_T from its centre (K,), m."""
     phi = np.cumsum(Q[:, 2:], axis=1)
     ell = strip.lengths_m
     nx = np.cumsum(ell * np.cos(phi), axis=1)
@@ -634,7 +646,10 @@ def _held_many(strip: Strip, Q: FloatArray, R_STc: FloatArray, p_STc: FloatArray
     past = s > radius
     i = np.argmin(np.where(past, s, np.inf), axis=1)
     alpha = np.where(past.any(axis=1), np.rad2deg(phi[np.arange(len(i)), i]), np.nan)
-    return held, np.asarray(Q[:, 0], dtype=np.float64), alpha
+    # the gripped edge (last node) along the face's x_T, from the face centre
+    s_edge = ((nx[:, -1] - p_STc[:, 0]) * R_STc[:, 0, 0]
+              + (nz[:, -1] - p_STc[:, 2]) * R_STc[:, 2, 0])
+    return held, np.asarray(Q[:, 0], dtype=np.float64), alpha, s_edge
 
 
 def _quick_held(plant: MultibodyPlant, pc: Context, strip: Strip, gripper_body: RigidBody,
@@ -677,7 +692,7 @@ def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
         pose[k] = np.concatenate([X_WT.translation(), wxyz])
         if payload is not None:
             R_WSensor[k] = plant.EvalBodyPoseInWorld(ctx, payload[2]).rotation().matrix()
-    held, free_x, alpha_A = _held_many(strip, Q, R_STc, p_STc, constants.face_radius_m)
+    held, free_x, alpha_A, s_edge = _held_many(strip, Q, R_STc, p_STc, constants.face_radius_m)
     F = F.copy()
     wrench = F[:, :6]
     if payload is not None:
@@ -697,6 +712,10 @@ def _samples(plant, strip, gripper_body, X_GTc, tcp_frame, log_f, log_x, root,
     df["held"] = held
     df["free_end_x_m"] = free_x
     df["alpha_A_deg"] = alpha_A
+    # the gripped edge's slide along the face since the lift began (towards A: positive), m
+    k_lift = min(int(np.searchsorted(t, schedule.t_lift_start_s - 1e-9)), len(t) - 1)
+    df["edge_slide_m"] = np.where(t >= t[k_lift], s_edge - s_edge[k_lift], 0.0) \
+        if len(t) else s_edge
     for i, name in enumerate(["x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"]):
         df[name] = pose[:, i]
     return df

@@ -53,7 +53,8 @@ and ASME J. Fluids Eng. 141(10):101201, 2019 for radial-outflow grippers):
    piecewise constant over 1 / ``vibration_rate_hz``; the sequence is drawn once from
    ``numpy.random.default_rng(seed)`` (same seed, same forces).
 7. Valve: the supply pressure ramps linearly from 0 to P over ``valve_ramp_s`` after the air
-   is switched on (line filling; an estimate).
+   is switched on (line filling; an estimate). Optionally (``release``) it then decays
+   exponentially from a given time (the pressure study's static-hold search).
 
 Calibration: exactly ONE number, ``PneumaticConstants.suction_scale`` (s_cal, dimensionless),
 multiplies the suction law (2-4; the leak's Lambda is evaluated with the calibrated deficit).
@@ -235,6 +236,7 @@ class PneumaticGripper(LeafSystem):
         pressure_kpa: float, porous: bool, redirect: bool, t_air_on_s: float, duration_s: float,
         seed: int, constants: PneumaticConstants | None = None,
         plant: MultibodyPlant | None = None, update_period_s: float | None = None,
+        release: tuple[float, float] | None = None,
     ) -> None:
         """
         Args:
@@ -251,6 +253,9 @@ class PneumaticGripper(LeafSystem):
             constants: the law's constants (default ``PneumaticConstants()``).
             plant: the (finalised) plant; required for ``generalized_forces``.
             update_period_s: see the class docstring (None: every evaluation).
+            release: (t_start_s, tau_s): from t_start_s on, the supply pressure decays as
+                exp(-(t - t_start_s) / tau_s) (a slow release at a constant relative rate, to
+                find the least holding pressure; ``cell.pressure_study``). None: it stays at P.
         """
         super().__init__()
         c = constants or PneumaticConstants()
@@ -273,6 +278,7 @@ class PneumaticGripper(LeafSystem):
         self._ez = self._R_WS[:, 2].copy()
         self._p_WS = strip.X_WS.translation()
         self._P = float(pressure_kpa)
+        self._release = None if release is None else (float(release[0]), float(release[1]))
         self._t_on = float(t_air_on_s)
         self._porous = porous_factor(pressure_kpa, strip.thickness_m, porous, c)
         self._jet_scale = (1.0 - c.g2_redirected_fraction) if redirect else 1.0
@@ -357,10 +363,13 @@ class PneumaticGripper(LeafSystem):
             self._calc_gripper_force)
 
     def pressure_at(self, t: float) -> float:
-        """Supply pressure (kPa, gauge) at time t (law 7)."""
+        """Supply pressure (kPa, gauge) at time t (law 7, and the optional release)."""
         if t < self._t_on:
             return 0.0
-        return self._P * min(1.0, (t - self._t_on) / max(self._c.valve_ramp_s, 1e-9))
+        P = self._P * min(1.0, (t - self._t_on) / max(self._c.valve_ramp_s, 1e-9))
+        if self._release is not None and t > self._release[0]:
+            P *= float(np.exp(-(t - self._release[0]) / self._release[1]))
+        return P
 
     def _kinematics(self, q: FloatArray) -> tuple[NDArray[np.complex128], ...]:
         """Planar kinematics in S's x-z plane as complex numbers x + i z: the links' unit
@@ -415,8 +424,11 @@ class PneumaticGripper(LeafSystem):
         P = self.pressure_at(t)
         if P <= 0.0:
             return suction, jet
+        R_SG: FloatArray
+        p_SG: FloatArray
         if isinstance(X_SG, RigidTransform):
-            R_SG, p_SG = X_SG.rotation().matrix(), X_SG.translation()
+            R_SG = np.asarray(X_SG.rotation().matrix(), dtype=np.float64)
+            p_SG = np.asarray(X_SG.translation(), dtype=np.float64)
         else:
             R_SG, p_SG = X_SG
         # the classic TCP's x_T and z_T (out of the face) in S's x-z, and its origin
@@ -453,7 +465,8 @@ class PneumaticGripper(LeafSystem):
                 keep = overlap > 0.0
                 if keep.any():
                     hh = cand[keep]
-                    ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens
+                    # momentum flux ~ Q^2 ~ P^2 below the set pressure (valve opening, release)
+                    ramp = P / self._P
                     drag = (self._drag_factor * ramp * ramp) * overlap[keep] / (
                         b[keep] * (Rf + dc[keep]))
                     k = int(t * self._vib_rate) % self._xi.shape[0]

@@ -1,19 +1,36 @@
 """The minimum supply pressure of a method for a material, by the paper's protocol or by bisection.
 
-A *trial* is one simulated lift in the cell (``cell.cell_sim.simulate_cell_lift``, the robot
-following its verified plan) at a supply pressure, with the outflow's vibration seeded and the
-strip's placement perturbed by a seeded small noise (normal, 2 mm in x and y, 0.5 deg in yaw,
-documented assumptions); it succeeds when the strip is still held at the end of the hold. Trial
-``i`` of a search uses seed ``base_seed + i`` whatever the pressure, so both protocols see the same
-trials.
+A *trial* is one simulated lift at a supply pressure, with the outflow's vibration seeded and
+the strip lying slightly off where the robot expects it (seeded placement noise, normal: 2 mm
+in x and y, 0.5 deg in yaw; documented assumptions: the gripper follows the NOMINAL path while
+the strip is displaced, so the grasp lands a little off). It succeeds when the strip is still
+held at the end of the hold. Trial ``i`` of a search uses seed ``base_seed + i`` whatever the
+pressure, so both protocols see the same trials. Trial models (``MODELS``):
+
+- ``planar`` (default): ``cell.lift_sim.simulate_lift`` with the kinematic planar carrier: the
+  gripper follows the method's TCP path exactly; the placement noise acts along the strip
+  only (its x offset shifts the path relative to the strip; y and yaw are out of the planar
+  model's plane and are not represented). About twice as fast as ``cell``.
+- ``cell``: ``cell.cell_sim.simulate_cell_lift``: the robot follows its verified plan for the
+  nominal placement (planned once per process and method) while the strip lies displaced by
+  all three noise components.
+- ``quasi-static``: ``cell.quasi_static`` judges the trial (deterministic, milliseconds): a
+  preview, and the oracle of the protocol tests.
+
+P0, the least pressure that holds the strip statically at the end pose:
+
+- simulated (``simulated_static_hold``, for ``planar`` and ``cell``): one planar lift at a
+  pressure that lifts the strip (150 kPa, doubled until it does), then, ``RELEASE_DELAY_S``
+  into the hold, the supply pressure decays as exp(-t / ``RELEASE_TAU_S``); P0 is the least
+  pressure on the 5 kPa grid above the one at which the strip is lost (no longer held). One
+  or two runs per search, counted in ``runs``.
+- quasi-static (``quasi_static_hold``, for ``quasi-static``): f N(P0) = the strip's weight,
+  rounded down to 5 kPa.
 
 Protocols (5 kPa resolution, the paper's Sec. II-B):
 
-- ``paper``: P0 is the least pressure that holds the strip statically at the end pose, here the
-  quasi-static static hold (``cell.quasi_static``: f N(P0) = the strip's weight), rounded down to
-  5 kPa (a documented deviation: the paper measured it). Lift at P = P0 + 5; on a failure raise P
-  by 5; on a success run 10 more trials (seeds 1-10); fix P if all succeed, else raise it by 5
-  and repeat.
+- ``paper``: lift at P = P0 + 5; on a failure raise P by 5; on a success run 10 more trials
+  (seeds 1-10); fix P if all succeed, else raise it by 5 and repeat.
 - ``bisect``: the same criterion (the first trial and the 10 more all succeed at P, on the same
   5 kPa grid above P0), with the first pressure at which trial 0 succeeds found by doubling and
   bisection (one run per probe) instead of 5 kPa steps; then as the paper. It assumes that each
@@ -29,6 +46,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,6 +59,13 @@ STEP_KPA = 5.0
 PLACEMENT_NOISE_M = 0.002
 YAW_NOISE_DEG = 0.5
 MAX_PRESSURE_KPA = 600.0
+STATIC_LIFT_KPA = 150.0
+"""The first lift pressure of the simulated static hold (doubled until the strip is lifted)."""
+RELEASE_TAU_S = 4.0
+"""Time constant of the simulated static hold's pressure release (s): the pressure falls by
+~5 % in the 0.2 s a strip takes to come off, so P0 is found to about one 5 kPa step."""
+RELEASE_FLOOR_KPA = 1.0
+"""The release ends when the pressure reaches this (kPa): a strip held below it gets P0 = 5."""
 
 
 @dataclass
@@ -49,7 +74,7 @@ class SearchResult:
 
     Attributes:
         p_min_kpa: the least pressure meeting the criterion (inf if none up to 600 kPa).
-        runs: trials simulated.
+        runs: simulated runs (trials, and the static-hold runs that found P0).
         p0_kpa: the protocol's starting pressure.
         trials: (pressure, seed, held, wall s) of every trial, in order.
     """
@@ -62,11 +87,12 @@ class SearchResult:
     p0_kpa: float
     wall_s: float
     trials: list[tuple[float, int, bool, float]] = field(default_factory=list)
+    p0_runs: int = 0
 
 
 def static_hold_pressure_kpa(material_number: int) -> float:
-    """P0: the least pressure (kPa, 5 kPa grid, rounded down) whose quasi-static holding force
-    carries the hanging strip's weight along the face (f N(P) = q x length)."""
+    """The quasi-static P0 (kPa, 5 kPa grid, rounded down): the holding force f N(P) carries
+    the hanging strip's weight along the face (f N(P) = q x length)."""
     from scipy.optimize import brentq
 
     from planning.materials import material
@@ -77,26 +103,122 @@ def static_hold_pressure_kpa(material_number: int) -> float:
     return STEP_KPA * math.floor(p / STEP_KPA)
 
 
-def perturbed(scenario: Scenario, seed: int) -> Scenario:
-    """The scenario with the strip's placement perturbed by the seeded placement noise."""
+def quasi_static_hold(scenario: Scenario, material_number: int, method: str,
+                      num_links: int) -> tuple[float, int]:
+    """(P0, runs) by the quasi-static model (no runs)."""
+    return static_hold_pressure_kpa(material_number), 0
+
+
+def _planar_kwargs(scenario: Scenario, num_links: int) -> dict:
+    sim = scenario.simulation
+    return dict(num_links=num_links, time_step_s=sim.time_step_s, grasp_s=sim.grasp_s,
+                sample_rate_hz=sim.sensor_rate_hz, placement=scenario.strip_placement())
+
+
+def _nominal_path(scenario: Scenario, material_number: int, method: str, dx_m: float = 0.0):
+    """The method's TCP path in S for the scenario's strip, shifted by -dx along the strip
+    (the strip lies dx further along x_S than the path assumes)."""
+    from cell.lift_sim import METHODS
+    from planning.materials import material
+    from planning.paths import LiftPath, lift_path
+
+    m = material(material_number)
+    path = lift_path(METHODS[method][0], strip_length_m=m.length_m, k=m.k_covering,
+                     thickness_m=m.thickness_m, placement=scenario.strip_placement())
+    if dx_m == 0.0:
+        return path
+    wp = path.waypoints.copy()
+    wp["x_strip_m"] = wp["x_strip_m"] - dx_m
+    return LiftPath(method=path.method, tcp=path.tcp, waypoints=wp,
+                    meta={**path.meta, "placement_offset_x_m": dx_m})
+
+
+def simulated_static_hold(scenario: Scenario, material_number: int, method: str,
+                          num_links: int) -> tuple[float, int]:
+    """(P0, runs): the least 5 kPa grid pressure above the one at which a slowly released strip
+    is lost at the method's end pose (planar carrier; see the module docstring)."""
+    from cell.lift_sim import RELEASE_DELAY_S, simulate_lift
+    from planning.materials import material
+
+    m = material(material_number)
+    p_lift, runs = STATIC_LIFT_KPA, 0
+    while p_lift <= MAX_PRESSURE_KPA:
+        hold_s = RELEASE_DELAY_S + RELEASE_TAU_S * math.log(p_lift / RELEASE_FLOOR_KPA)
+        r = simulate_lift(material=m, method=method, pressure_kpa=p_lift, seed=0,
+                          path=_nominal_path(scenario, material_number, method), hold_s=hold_s,
+                          release_tau_s=RELEASE_TAU_S, stop_when_dropped=True,
+                          **_planar_kwargs(scenario, num_links))
+        runs += 1
+        df = r.samples
+        t = df["t_s"].to_numpy()
+        held = df["held"].to_numpy()
+        t_release = r.schedule.t_lift_end_s + RELEASE_DELAY_S
+        lifted = (t >= r.schedule.t_lift_start_s) & (t < t_release)
+        if not lifted.any() or not held[lifted].all():
+            p_lift *= 2.0  # not lifted at this pressure: the release says nothing yet
+            continue
+        lost = (t >= t_release) & ~held
+        p_lost = float(df["supply_kpa"].to_numpy()[np.argmax(lost)]) if lost.any() else 0.0
+        return STEP_KPA * (math.floor(p_lost / STEP_KPA) + 1), runs
+    return MAX_PRESSURE_KPA, runs
+
+
+def placement_noise(seed: int) -> tuple[float, float, float]:
+    """(dx m, dy m, dyaw deg): the seeded placement noise of trial ``seed``."""
     rng = np.random.default_rng(seed)
     dx, dy = rng.normal(0.0, PLACEMENT_NOISE_M, 2)
-    dyaw = rng.normal(0.0, YAW_NOISE_DEG)
+    return float(dx), float(dy), float(rng.normal(0.0, YAW_NOISE_DEG))
+
+
+def perturbed(scenario: Scenario, seed: int) -> Scenario:
+    """The scenario with the strip's placement perturbed by the seeded placement noise."""
+    dx, dy, dyaw = placement_noise(seed)
     p = scenario.placement
     placement = dataclasses.replace(p, x_m=p.x_m + dx, y_m=p.y_m + dy, yaw_deg=p.yaw_deg + dyaw)
     return dataclasses.replace(scenario, placement=placement, random_seed=seed)
 
 
-def lift_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
-               seed: int, num_links: int) -> bool:
-    """One simulated lift; True if the strip is held at the end."""
-    from cell.cell_sim import simulate_cell_lift
+def planar_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
+                 seed: int, num_links: int) -> bool:
+    """One simulated lift on the planar carrier; True if the strip is held at the end."""
+    from cell.lift_sim import simulate_lift
     from planning.materials import material
 
-    result = simulate_cell_lift(scenario=perturbed(scenario, seed),
-                                material=material(material_number), method=method,
+    dx, _, _ = placement_noise(seed)
+    result = simulate_lift(material=material(material_number), method=method,
+                           pressure_kpa=pressure_kpa, seed=seed,
+                           path=_nominal_path(scenario, material_number, method, dx),
+                           hold_s=scenario.simulation.hold_s, stop_when_dropped=True,
+                           **_planar_kwargs(scenario, num_links))
+    return bool(result.summary["held"])
+
+
+_PLANS: dict = {}
+
+
+def cell_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
+               seed: int, num_links: int) -> bool:
+    """One simulated lift in the cell, the robot following its plan for the nominal placement
+    while the strip lies perturbed; True if the strip is held at the end."""
+    from cell.cell_sim import simulate_cell_lift
+    from cell.lift_sim import METHODS
+    from planning.joint_plan import PlanningError
+    from planning.lift_plan import plan_and_verify
+    from planning.materials import material
+
+    m = material(material_number)
+    trajectory, gripper = METHODS[method]
+    key = (repr(scenario), material_number, method)
+    if key not in _PLANS:
+        planned = plan_and_verify(scenario=dataclasses.replace(scenario, gripper=gripper.upper()),
+                                  material=m, method=trajectory)
+        if not planned.passed or planned.plan is None:
+            raise PlanningError(f"no verified plan for {trajectory}: "
+                                + "; ".join(planned.report.get("failures", [])), planned.report)
+        _PLANS[key] = (planned.plan, planned.path)
+    result = simulate_cell_lift(scenario=perturbed(scenario, seed), material=m, method=method,
                                 pressure_kpa=pressure_kpa, seed=seed, num_links=num_links,
-                                stop_when_dropped=True)
+                                plan=_PLANS[key], stop_when_dropped=True)
     return bool(result.summary["held"])
 
 
@@ -110,7 +232,14 @@ def quasi_static_trial(scenario: Scenario, material_number: int, method: str,
     return required_margin_N(pressure_kpa, material(material_number), method) >= 0.0
 
 
-TRIALS = {"simulation": lift_trial, "quasi-static": quasi_static_trial}
+Trial = Callable[[Scenario, int, str, float, int, int], bool]
+StaticHold = Callable[[Scenario, int, str, int], tuple[float, int]]
+MODELS: dict[str, tuple[Trial, StaticHold]] = {
+    "planar": (planar_trial, simulated_static_hold),
+    "cell": (cell_trial, simulated_static_hold),
+    "quasi-static": (quasi_static_trial, quasi_static_hold),
+}
+"""Trial model -> (trial, P0 finder)."""
 
 
 class _Trials:
@@ -187,18 +316,19 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
 
 
 def search_task(scenario: Scenario, material_number: int, method: str, protocol: str,
-                confirm: int, num_links: int, base_seed: int, trial=lift_trial) -> SearchResult:
+                confirm: int, num_links: int, base_seed: int, trial: Trial = planar_trial,
+                static_hold: StaticHold = simulated_static_hold) -> SearchResult:
     """One material and method's search (a picklable task for any executor)."""
     if protocol not in ("paper", "bisect"):
         raise InputError("--protocol", "paper or bisect", protocol)
     t0 = time.perf_counter()
-    p0 = static_hold_pressure_kpa(material_number)
+    p0, p0_runs = static_hold(scenario, material_number, method, num_links)
     trials = _Trials(scenario, material_number, method, num_links, base_seed, trial)
     run = paper_protocol if protocol == "paper" else bisect_protocol
     p_min = run(trials, p0, confirm)
     return SearchResult(material=material_number, method=method, protocol=protocol,
-                        p_min_kpa=p_min, runs=len(trials.log), p0_kpa=p0,
-                        wall_s=time.perf_counter() - t0, trials=trials.log)
+                        p_min_kpa=p_min, runs=len(trials.log) + p0_runs, p0_kpa=p0,
+                        wall_s=time.perf_counter() - t0, trials=trials.log, p0_runs=p0_runs)
 
 
 def make_executor(*, workers: int, scheduler: str | None):

@@ -15,6 +15,7 @@ import pytest
 from cell.pressure_study import (
     STEP_KPA,
     make_executor,
+    quasi_static_hold,
     quasi_static_trial,
     search_task,
     static_hold_pressure_kpa,
@@ -22,6 +23,8 @@ from cell.pressure_study import (
 from cell.quasi_static import minimum_pressure_kpa
 from cell.scenario import load_scenario
 from planning.materials import material
+
+QS = (quasi_static_trial, quasi_static_hold)
 
 
 def _grid_answer(number: int, method: str) -> float:
@@ -35,8 +38,8 @@ def _grid_answer(number: int, method: str) -> float:
 @pytest.mark.parametrize("method", ["A", "D"])
 def test_protocols_agree_with_the_oracle(number, method):
     scenario = load_scenario()
-    paper = search_task(scenario, number, method, "paper", 10, 20, 0, quasi_static_trial)
-    bisect = search_task(scenario, number, method, "bisect", 10, 20, 0, quasi_static_trial)
+    paper = search_task(scenario, number, method, "paper", 10, 20, 0, *QS)
+    bisect = search_task(scenario, number, method, "bisect", 10, 20, 0, *QS)
     assert paper.p_min_kpa == bisect.p_min_kpa == _grid_answer(number, method)
     # The paper protocol: one run per failing 5 kPa step, then 11 at the answer.
     k = round((paper.p_min_kpa - paper.p0_kpa) / STEP_KPA)
@@ -48,7 +51,7 @@ def test_protocols_agree_with_the_oracle(number, method):
 
 def test_bisect_needs_fewer_runs_over_the_study():
     scenario = load_scenario()
-    runs = {protocol: sum(search_task(scenario, n, m, protocol, 10, 20, 0, quasi_static_trial).runs
+    runs = {protocol: sum(search_task(scenario, n, m, protocol, 10, 20, 0, *QS).runs
                           for n in (1, 2, 3, 4) for m in "ABCD")
             for protocol in ("paper", "bisect")}
     assert runs["bisect"] < runs["paper"]
@@ -60,8 +63,8 @@ def test_dask_cluster_gives_the_same_results_as_local_processes():
     tasks = [(n, m) for n in (2, 4) for m in ("A", "D")]
 
     def run(executor):
-        jobs = [executor.submit(search_task, scenario, n, m, "bisect", 3, 20, 0,
-                                quasi_static_trial) for n, m in tasks]
+        jobs = [executor.submit(search_task, scenario, n, m, "bisect", 3, 20, 0, *QS)
+                for n, m in tasks]
         return [(j.result().p_min_kpa, j.result().runs) for j in jobs]
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -120,7 +123,8 @@ def test_a_diverged_trial_stops_the_search_naming_it():
         return False
 
     with pytest.raises(SimulationDivergedError, match=r"material 2, method D at 65 kPa \(seed 0\)"):
-        search_task(load_scenario(), 2, "D", "paper", 10, 20, 0, diverging)
+        search_task(load_scenario(), 2, "D", "paper", 10, 20, 0, diverging,
+                    quasi_static_hold)
 
 
 def test_planning_error_survives_a_process_pool():
@@ -130,3 +134,55 @@ def test_planning_error_survives_a_process_pool():
 
     err = pickle.loads(pickle.dumps(PlanningError("no plan", {"worst_waypoint": 3})))
     assert str(err) == "no plan" and err.report == {"worst_waypoint": 3}
+
+
+def test_release_follows_its_law_and_loses_the_strip():
+    """The simulated static hold's release: the supply pressure is P until RELEASE_DELAY_S into
+    the hold, then P exp(-t / tau) (the column supply_kpa against the law), and the strip,
+    held before the release, is lost once the pressure has fallen."""
+    import numpy as np
+
+    from cell.lift_sim import RELEASE_DELAY_S, simulate_lift
+    from cell.pneumatic import PneumaticConstants
+
+    m = material(2)
+    path = _nominal_path_for_test(m)
+    tau, P = 0.4, 150.0
+    r = simulate_lift(material=m, method="D", pressure_kpa=P, num_links=12, path=path,
+                      constants=PneumaticConstants(suction_scale=5.0), hold_s=3.0,
+                      release_tau_s=tau)
+    df = r.samples
+    t = df["t_s"].to_numpy()
+    t0 = r.schedule.t_lift_end_s + RELEASE_DELAY_S
+    on = t >= r.schedule.t_air_on_s + 0.1
+    law = np.where(t > t0, P * np.exp(-(t - t0) / tau), P)
+    assert np.allclose(df["supply_kpa"].to_numpy()[on], law[on], rtol=1e-9)
+    held = df["held"].to_numpy()
+    assert held[(t > r.schedule.t_lift_start_s) & (t < t0)].all()
+    assert not held[-1]
+    p_lost = df["supply_kpa"].to_numpy()[np.argmax((t >= t0) & ~held)]
+    assert 0.0 < p_lost < P
+
+
+def _nominal_path_for_test(m):
+    """A short lift (T2's first 20 mm) of the shifted TCP: enough to hang the strip's end."""
+    from planning.paths import LiftPath, lift_path
+
+    path = lift_path("T2", strip_length_m=m.length_m, k=m.k_covering, thickness_m=m.thickness_m)
+    wp = path.waypoints
+    wp = wp[wp["z_strip_m"] <= wp["z_strip_m"].iloc[0] + 0.02].reset_index(drop=True)
+    return LiftPath(method=path.method, tcp=path.tcp, waypoints=wp, meta=path.meta)
+
+
+@pytest.mark.slow
+def test_simulated_static_hold_lies_below_the_lifting_pressure():
+    """P0 by simulation is on the 5 kPa grid, at least 5 kPa, and not above the quasi-static
+    hold's f N(P) = weight pressure + 5 (the simulated strip holds at less: 25 vs 40 kPa for
+    material 2; see the README's results)."""
+    from cell.pressure_study import simulated_static_hold
+
+    p0, runs = simulated_static_hold(load_scenario(), 2, "D", 20)
+    print(f"material 2, D: simulated P0 {p0:g} kPa ({runs} runs); quasi-static "
+          f"{static_hold_pressure_kpa(2):g} kPa")
+    assert p0 % STEP_KPA == 0 and STEP_KPA <= p0 <= static_hold_pressure_kpa(2) + STEP_KPA
+    assert runs >= 1

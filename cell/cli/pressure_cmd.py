@@ -32,9 +32,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:port)")
     p.add_argument("--links", type=int, default=20, help="strip links (default 20)")
     p.add_argument("--seed", type=int, default=0, help="base seed of the trials")
-    p.add_argument("--model", choices=["simulation", "quasi-static"], default="simulation",
-                   help="judge each trial by a simulated lift (default) or by the quasi-static "
-                        "model (a fast preview)")
+    p.add_argument("--model", choices=["planar", "cell", "quasi-static"], default="planar",
+                   help="judge each trial by a simulated lift with the gripper on the planar "
+                        "carrier (default), by one with the robot in the cell (about twice as "
+                        "slow), or by the quasi-static model (a fast preview)")
     add_scenario_arguments(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="results.csv")
     p.set_defaults(run=run)
@@ -63,7 +64,7 @@ def study_table(results, estimates):
                      if a is not None and d is not None and d.p_min_kpa > 0 else float("nan"))
         rows.append({
             "material": r.material, "method": r.method, "p_min_kpa": r.p_min_kpa,
-            "runs": r.runs, "protocol": r.protocol, "p0_kpa": r.p0_kpa,
+            "runs": r.runs, "p0_runs": r.p0_runs, "protocol": r.protocol, "p0_kpa": r.p0_kpa,
             "quasi_static_kpa": estimates[(r.material, r.method)],
             "paper_A_over_D_pct": PAPER_A_OVER_D_PCT[r.material],
             "predicted_A_over_D_pct": predicted, "wall_s": r.wall_s,
@@ -96,7 +97,7 @@ def bar_chart(table, title: str):
 
 
 def run(args: argparse.Namespace) -> int:
-    from cell.pressure_study import TRIALS, make_executor, search_task
+    from cell.pressure_study import MODELS, make_executor, search_task
     from cell.quasi_static import estimates as quasi_static
     from planning.materials import table1
 
@@ -113,8 +114,9 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args)
     estimates = quasi_static({n: table1()[n] for n in materials})
     executor = make_executor(workers=args.workers, scheduler=args.scheduler)
+    trial, static_hold = MODELS[args.model]
     jobs = [executor.submit(search_task, scenario, n, m, args.protocol, args.trials, args.links,
-                            args.seed, TRIALS[args.model]) for n in materials for m in methods]
+                            args.seed, trial, static_hold) for n in materials for m in methods]
     results = []
     tty = sys.stderr.isatty()
     try:
