@@ -331,6 +331,35 @@ def search_task(scenario: Scenario, material_number: int, method: str, protocol:
                         wall_s=time.perf_counter() - t0, trials=trials.log, p0_runs=p0_runs)
 
 
+def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], protocol: str,
+              confirm: int, num_links: int, base_seed: int, model: str, executor,
+              progress: Callable[[int, int, SearchResult], None] | None = None,
+              ) -> list[SearchResult]:
+    """Every (material, method) search on ``executor``; results in (material, method) order.
+
+    ``progress(done, total, result)`` is called as each search completes (in completion
+    order). The executor's futures must work with ``concurrent.futures.as_completed``
+    (local process pools and Dask's ``ClientExecutor`` do).
+    """
+    from concurrent.futures import as_completed
+
+    if model not in MODELS:
+        raise InputError("--model", "one of " + ", ".join(MODELS), model)
+    trial, static_hold = MODELS[model]
+    # the heaviest searches first (higher material numbers hold heavier strips), so that the
+    # last worker to finish is not left with a long one
+    order = sorted(((n, m) for n in materials for m in methods), key=lambda nm: -nm[0])
+    jobs = {executor.submit(search_task, scenario, n, m, protocol, confirm, num_links,
+                            base_seed, trial, static_hold): (n, m) for n, m in order}
+    done: dict[tuple[int, str], SearchResult] = {}
+    for k, job in enumerate(as_completed(jobs), 1):
+        result = job.result()
+        done[jobs[job]] = result
+        if progress is not None:
+            progress(k, len(jobs), result)
+    return [done[(n, m)] for n in materials for m in methods]
+
+
 def make_executor(*, workers: int, scheduler: str | None):
     """A ``concurrent.futures``-style executor: local processes, or a Dask cluster."""
     if scheduler:

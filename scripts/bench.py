@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BENCHMARKS = ["bench_catenary.py", "bench_planning.py", "bench_lift_sim.py"]
+BENCHMARKS = ["bench_catenary.py", "bench_planning.py", "bench_lift_sim.py", "bench_pressure.py"]
 
 
 def main() -> int:

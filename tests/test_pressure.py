@@ -17,6 +17,7 @@ from cell.pressure_study import (
     make_executor,
     quasi_static_hold,
     quasi_static_trial,
+    run_study,
     search_task,
     static_hold_pressure_kpa,
 )
@@ -60,12 +61,15 @@ def test_bisect_needs_fewer_runs_over_the_study():
 def test_dask_cluster_gives_the_same_results_as_local_processes():
     distributed = pytest.importorskip("dask.distributed")
     scenario = load_scenario()
-    tasks = [(n, m) for n in (2, 4) for m in ("A", "D")]
 
     def run(executor):
-        jobs = [executor.submit(search_task, scenario, n, m, "bisect", 3, 20, 0, *QS)
-                for n, m in tasks]
-        return [(j.result().p_min_kpa, j.result().runs) for j in jobs]
+        seen = []
+        results = run_study(scenario=scenario, materials=[2, 4], methods=["A", "D"],
+                            protocol="bisect", confirm=3, num_links=20, base_seed=0,
+                            model="quasi-static", executor=executor,
+                            progress=lambda k, n, r: seen.append((k, n)))
+        assert sorted(seen) == [(k, 4) for k in range(1, 5)]
+        return [(r.material, r.method, r.p_min_kpa, r.runs) for r in results]
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
@@ -73,6 +77,7 @@ def test_dask_cluster_gives_the_same_results_as_local_processes():
     with make_executor(workers=2, scheduler=None) as pool:
         local_results = run(pool)
     assert dask_results == local_results
+    assert [(n, m) for n, m, _, _ in local_results] == [(2, "A"), (2, "D"), (4, "A"), (4, "D")]
 
 
 def dexlift(*args):

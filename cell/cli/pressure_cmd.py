@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 from cell.cli.common import EXIT_OK
@@ -97,7 +98,7 @@ def bar_chart(table, title: str):
 
 
 def run(args: argparse.Namespace) -> int:
-    from cell.pressure_study import MODELS, make_executor, search_task
+    from cell.pressure_study import make_executor, run_study
     from cell.quasi_static import estimates as quasi_static
     from planning.materials import table1
 
@@ -114,20 +115,26 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args)
     estimates = quasi_static({n: table1()[n] for n in materials})
     executor = make_executor(workers=args.workers, scheduler=args.scheduler)
-    trial, static_hold = MODELS[args.model]
-    jobs = [executor.submit(search_task, scenario, n, m, args.protocol, args.trials, args.links,
-                            args.seed, trial, static_hold) for n in materials for m in methods]
-    results = []
     tty = sys.stderr.isatty()
+    t0 = time.perf_counter()
+
+    def progress(done: int, total: int, r) -> None:
+        bar = "#" * round(20 * done / total)
+        line = (f"[{bar:<20}] {done}/{total} searches, {time.perf_counter() - t0:5.0f} s; "
+                f"material {r.material} method {r.method}: {r.p_min_kpa:g} kPa "
+                f"({r.runs} runs, {r.wall_s:.0f} s)")
+        print(("\r" if tty else "") + line, file=sys.stderr, end="" if tty else "\n",
+              flush=True)
+
     try:
-        for k, job in enumerate(jobs, 1):
-            results.append(job.result())
-            r = results[-1]
-            line = (f"[{k}/{len(jobs)}] material {r.material} method {r.method}: "
-                    f"{r.p_min_kpa:g} kPa ({r.runs} runs, {r.wall_s:.0f} s)")
-            print(("\r" if tty else "") + line, file=sys.stderr, end="\n")
+        results = run_study(scenario=scenario, materials=materials, methods=methods,
+                            protocol=args.protocol, confirm=args.trials, num_links=args.links,
+                            base_seed=args.seed, model=args.model, executor=executor,
+                            progress=progress)
     finally:
         executor.shutdown(wait=False, cancel_futures=True)
+    if tty:
+        print(file=sys.stderr)
     table = study_table(results, estimates)
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     fig = bar_chart(table, f"Minimum supply pressure ({args.protocol}, {args.trials} "

@@ -1,0 +1,58 @@
+"""Wall time of the whole minimum-pressure study (4 materials x 4 methods, ``bisect``, 10
+confirmations, planar-carrier trials, 20 links) with 1 and with 2 local worker processes,
+measured one after the other in this run; the speed-up is their ratio. Goals: <= 10 min with
+2 workers on this 2-core machine, and >= 1.7 x from 1 to 2 workers. Both runs must give the
+same table (same seeds, same results whatever the executor).
+
+Usage: python scripts/bench_pressure.py [--quick] [--workers 1 2] [--model planar|cell]
+  --quick: materials 1 and 2, methods A and D (4 searches) instead of 16.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from cell.pressure_study import make_executor, run_study
+from cell.scenario import load_scenario
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--model", default="planar", choices=["planar", "cell"])
+    ap.add_argument("--trials", type=int, default=10)
+    args = ap.parse_args()
+    materials, methods = ([1, 2], ["A", "D"]) if args.quick else ([1, 2, 3, 4], list("ABCD"))
+    scenario = load_scenario()
+    print(f"pressure study: materials {materials}, methods {''.join(methods)}, bisect, "
+          f"{args.trials} confirmations, {args.model} trials, 20 links; goal <= 600 s with 2 "
+          f"workers, speed-up >= 1.7 x", flush=True)
+    walls, tables = {}, {}
+    for workers in args.workers:
+        t0 = time.perf_counter()
+        with make_executor(workers=workers, scheduler=None) as executor:
+            results = run_study(scenario=scenario, materials=materials, methods=methods,
+                                protocol="bisect", confirm=args.trials, num_links=20,
+                                base_seed=0, model=args.model, executor=executor)
+        walls[workers] = time.perf_counter() - t0
+        tables[workers] = [(r.material, r.method, r.p_min_kpa, r.runs) for r in results]
+        runs = sum(r.runs for r in results)
+        busy = sum(r.wall_s for r in results)
+        print(f"  {workers} worker(s): {walls[workers]:7.1f} s wall, {runs} runs, "
+              f"{busy:7.1f} s of search time ({busy / walls[workers]:.2f} searches busy "
+              f"on average)", flush=True)
+    first = args.workers[0]
+    for workers in args.workers[1:]:
+        same = tables[workers] == tables[first]
+        print(f"  speed-up {first} -> {workers} workers: {walls[first] / walls[workers]:.2f} x; "
+              f"same results: {same}")
+    print("  results (material, method, p_min kPa, runs):")
+    for row in tables[args.workers[-1]]:
+        print(f"    {row[0]} {row[1]} {row[2]:g} {row[3]}")
+
+
+if __name__ == "__main__":
+    main()
