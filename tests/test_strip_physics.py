@@ -97,15 +97,29 @@ def _vertical_slip_check(num_links: int, speed: float) -> None:
         assert slip == pytest.approx(expected, rel=0.15)
 
 
-@pytest.mark.xfail(strict=True, reason="at twice the default TCP speed (0.1 m/s) on the planar "
-                   "carrier the free end moves 3.5 mm (> 3 mm); at the default speed, in the "
-                   "cell, it stays under 3 mm (test_t2_in_the_cell_keeps_lying_part_and_angle)")
 def test_t2_keeps_lying_part_and_angle() -> None:
-    # KNOWN ISSUE: with material 4 at 185 kPa x scale 5 the grasp snap diverges (explicit
-    # suction on 1e-4 kg links; raised as SimulationDivergedError). Run at 105 kPa, material 2.
+    """Along T2 at the default TCP speed (0.05 m/s), planar carrier, default 2 ms step: the free
+    end moves 1.5 mm (1.76, 1.94, 1.96 mm at 1, 0.5, 0.25 ms: converged below 3 mm)."""
+    _t2_check(speed=None, time_step_s=None)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="at twice the default TCP speed (0.1 m/s) T2's lying "
+                   "part slides: 5.3 mm at a 0.5 ms step (3.5 mm at 1 ms; 0.96 mm at 2 ms, where "
+                   "the solver's dissipation hides it); the no-slide property is quasi-static")
+def test_t2_keeps_lying_part_at_twice_the_speed() -> None:
+    _t2_check(speed=0.1, time_step_s=0.5e-3)
+
+
+def _t2_check(*, speed: float | None, time_step_s: float | None) -> None:
     m = material(2)
+    kw: dict = {}
+    if speed is not None:
+        kw["tcp_speed_m_per_s"] = speed
+    if time_step_s is not None:
+        kw["time_step_s"] = time_step_s
     r = simulate_lift(material=m, method="D", pressure_kpa=105.0, num_links=N_FAST,
-                      constants=STRONG, tcp_speed_m_per_s=0.1, hold_s=0.3)
+                      constants=STRONG, hold_s=0.3, **kw)
     assert r.summary["held"], r.summary
     slip = r.summary["max_slip_m"]
     print(f"T2 free-end motion {slip * 1e3:.2f} mm")
