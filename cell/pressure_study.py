@@ -32,10 +32,10 @@ Protocols (5 kPa resolution, the paper's Sec. II-B):
 - ``paper``: lift at P = P0 + 5; on a failure raise P by 5; on a success run 10 more trials
   (seeds 1-10); fix P if all succeed, else raise it by 5 and repeat.
 - ``bisect``: the same criterion (the first trial and the 10 more all succeed at P, on the same
-  5 kPa grid above P0), with the first pressure at which trial 0 succeeds found by doubling and
-  bisection (one run per probe) instead of 5 kPa steps; then as the paper. It assumes that each
-  trial's success is monotone in P, which the ``paper`` protocol does not. It saves runs when the
-  minimum lies many steps above P0, and can cost one or two more when it lies a few steps above.
+  5 kPa grid above P0), assuming each trial's success is monotone in P (which the ``paper``
+  protocol does not): trial 0's threshold by doubling and bisection, then each confirmation
+  once at the current answer, a failing one raised 5 kPa at a time; trials that succeeded at a
+  lower pressure are not rerun (``bisect_protocol``).
 
 A search is one task (``search_task``), so searches run in parallel on any
 ``concurrent.futures``-style executor: local processes, or a Dask cluster's ``get_executor()``.
@@ -284,35 +284,40 @@ def paper_protocol(trials: _Trials, p0: float, confirm: int) -> float:
 
 
 def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
-    """The paper's criterion with the first pressure found by bisection on trial 0 alone.
+    """The paper's criterion (trial 0 and the ``confirm`` more all succeed at P, on the 5 kPa
+    grid above P0) in fewer runs, assuming each trial's success is monotone in P.
 
-    k0, the least k >= 1 at which trial 0 succeeds at P0 + 5 k, is bracketed by doubling and
-    bisected (one run per probe); from there the 10 confirmations run, and on a failure the
-    pressure rises by 5 kPa as in the paper. If each trial's success is monotone in P, no k < k0
-    can meet the criterion, so the answer is the paper protocol's, found in about
-    2 log2(k0) + 10 runs instead of k0 + 10.
+    Under that assumption every trial i has a threshold P_i (the least grid pressure at which it
+    succeeds) and the criterion's answer is max_i P_i. So: k0, the least k >= 1 at which trial 0
+    succeeds at P0 + 5 k, is bracketed by doubling and bisected (one run per probe); then each
+    confirmation trial runs once at the current answer, and a failing one is raised 5 kPa at a
+    time until it succeeds, the earlier trials (which succeeded at a lower pressure) being
+    known to succeed there too. About 2 log2(k0) + ``confirm`` runs, plus one per 5 kPa step a
+    confirmation forces, against the paper protocol's k0 + ``confirm`` and 1 + ``confirm`` more
+    per step. Only the ``paper`` protocol runs every trial at the final pressure.
     """
 
-    def first(k: int) -> bool:
-        return trials(p0 + STEP_KPA * k, 0)
+    def ok(k: int, i: int) -> bool:
+        return trials(p0 + STEP_KPA * k, i)
 
     lo, hi = 0, 1
-    while not first(hi):
+    while not ok(hi, 0):
         lo, hi = hi, 2 * hi
         if p0 + STEP_KPA * hi > MAX_PRESSURE_KPA:
             return math.inf
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if first(mid):
+        if ok(mid, 0):
             hi = mid
         else:
             lo = mid
     k = hi
-    while p0 + STEP_KPA * k <= MAX_PRESSURE_KPA:
-        if trials.all_succeed(p0 + STEP_KPA * k, confirm):
-            return p0 + STEP_KPA * k
-        k += 1
-    return math.inf
+    for i in range(1, confirm + 1):
+        while not ok(k, i):
+            k += 1
+            if p0 + STEP_KPA * k > MAX_PRESSURE_KPA:
+                return math.inf
+    return p0 + STEP_KPA * k
 
 
 def search_task(scenario: Scenario, material_number: int, method: str, protocol: str,

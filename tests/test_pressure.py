@@ -95,6 +95,13 @@ def test_cli_quasi_static_study(tmp_path):
                 "paper_A_over_D_pct", "predicted_A_over_D_pct"):
         assert col in table.columns
     assert (tmp_path / "results.png").read_bytes()[:4] == b"\x89PNG"
+    trials = pd.read_csv(tmp_path / "results_trials.csv")
+    assert set(trials.columns) >= {"material", "method", "pressure_kpa", "seed", "held"}
+    # every search ends with its confirmed pressure: all its trials there held
+    for (n, m), sub in trials.groupby(["material", "method"]):
+        p_min = table[(table.material == n) & (table.method == m)].p_min_kpa.item()
+        assert sub[sub.pressure_kpa == p_min].held.all() and len(sub) == table[
+            (table.material == n) & (table.method == m)].runs.item()
 
 
 @pytest.mark.parametrize("args, field", [
@@ -191,3 +198,25 @@ def test_simulated_static_hold_lies_below_the_lifting_pressure():
           f"{static_hold_pressure_kpa(2):g} kPa")
     assert p0 % STEP_KPA == 0 and STEP_KPA <= p0 <= static_hold_pressure_kpa(2) + STEP_KPA
     assert runs >= 1
+
+
+def test_protocols_agree_when_trials_differ():
+    """Monotone trials with seed-dependent thresholds (an oracle: the answer is the grid pressure
+    at or above the largest threshold of trials 0-10): both protocols find it, bisect in fewer
+    runs, and the paper protocol ran all 11 trials at the answer."""
+    thresholds = {seed: 52.0 + 7.0 * ((seed * 37) % 11) / 10.0 * 4 for seed in range(11)}
+
+    def trial(scenario, number, method, pressure, seed, links):
+        return pressure >= thresholds[seed]
+
+    def hold(scenario, number, method, links):
+        return 40.0, 0
+
+    scenario = load_scenario()
+    paper = search_task(scenario, 2, "D", "paper", 10, 20, 0, trial, hold)
+    bisect = search_task(scenario, 2, "D", "bisect", 10, 20, 0, trial, hold)
+    expected = 40.0 + STEP_KPA * math.ceil((max(thresholds.values()) - 40.0) / STEP_KPA)
+    assert paper.p_min_kpa == bisect.p_min_kpa == expected
+    assert bisect.runs < paper.runs
+    assert sum(p == expected for p, _, _, _ in paper.trials) == 11
+    print(f"answer {expected:g} kPa; runs paper {paper.runs}, bisect {bisect.runs}")

@@ -73,6 +73,18 @@ def study_table(results, estimates):
     return pd.DataFrame(rows).sort_values(["material", "method"]).reset_index(drop=True)
 
 
+def trial_table(results):
+    """Every run of every search: the static-hold runs' count and each trial's pressure, seed,
+    outcome and wall time, in the order run."""
+    import pandas as pd
+
+    rows = [{"material": r.material, "method": r.method, "order": i, "pressure_kpa": p,
+             "seed": seed, "held": held, "wall_s": wall}
+            for r in results for i, (p, seed, held, wall) in enumerate(r.trials)]
+    return pd.DataFrame(rows, columns=["material", "method", "order", "pressure_kpa", "seed",
+                                       "held", "wall_s"])
+
+
 def bar_chart(table, title: str):
     import numpy as np
     from matplotlib.figure import Figure
@@ -139,6 +151,9 @@ def run(args: argparse.Namespace) -> int:
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     fig = bar_chart(table, f"Minimum supply pressure ({args.protocol}, {args.trials} "
                     f"confirmations, {args.model}; cf. paper Fig. 11)")
+    trials = trial_table(results)
+    trials_csv = args.output.with_name(args.output.stem + "_trials.csv")
+    write_with(trials_csv, lambda tmp: trials.to_csv(tmp, index=False, float_format="%.6g"))
     png = args.output.with_suffix(".png")
     write_with(png, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
     save_resolved(scenario, args.output)
