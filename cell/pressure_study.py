@@ -77,6 +77,9 @@ class SearchResult:
         runs: simulated runs (trials, and the static-hold runs that found P0).
         p0_kpa: the protocol's starting pressure.
         trials: (pressure, seed, held, wall s) of every trial, in order.
+        p0_runs: of ``runs``, those that found P0.
+        lost_in: per trial, the stage in which the strip was lost ("" if held; "" for trial
+            models that do not say).
     """
 
     material: int
@@ -88,6 +91,7 @@ class SearchResult:
     wall_s: float
     trials: list[tuple[float, int, bool, float]] = field(default_factory=list)
     p0_runs: int = 0
+    lost_in: list[str] = field(default_factory=list)
 
 
 def static_hold_pressure_kpa(material_number: int) -> float:
@@ -178,9 +182,23 @@ def perturbed(scenario: Scenario, seed: int) -> Scenario:
     return dataclasses.replace(scenario, placement=placement, random_seed=seed)
 
 
+def outcome(result) -> tuple[bool, str]:
+    """(held at the end, the stage in which the strip was lost: "grasp" (never held), "lift",
+    "hold", or "" if held) of a simulated lift."""
+    summary = result.summary
+    if summary["held"]:
+        return True, ""
+    if not summary["grasped"]:
+        return False, "grasp"
+    t_drop = summary["t_drop_s"]
+    if t_drop is None:
+        return False, "hold"
+    return False, str(result.schedule.stage(np.array([t_drop]))[0])
+
+
 def planar_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
-                 seed: int, num_links: int) -> bool:
-    """One simulated lift on the planar carrier; True if the strip is held at the end."""
+                 seed: int, num_links: int) -> tuple[bool, str]:
+    """One simulated lift on the planar carrier: ``outcome``."""
     from cell.lift_sim import simulate_lift
     from planning.materials import material
 
@@ -190,16 +208,16 @@ def planar_trial(scenario: Scenario, material_number: int, method: str, pressure
                            path=_nominal_path(scenario, material_number, method, dx),
                            hold_s=scenario.simulation.hold_s, stop_when_dropped=True,
                            **_planar_kwargs(scenario, num_links))
-    return bool(result.summary["held"])
+    return outcome(result)
 
 
 _PLANS: dict = {}
 
 
 def cell_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
-               seed: int, num_links: int) -> bool:
+               seed: int, num_links: int) -> tuple[bool, str]:
     """One simulated lift in the cell, the robot following its plan for the nominal placement
-    while the strip lies perturbed; True if the strip is held at the end."""
+    while the strip lies perturbed: ``outcome``."""
     from cell.cell_sim import simulate_cell_lift
     from cell.lift_sim import METHODS
     from planning.joint_plan import PlanningError
@@ -219,7 +237,7 @@ def cell_trial(scenario: Scenario, material_number: int, method: str, pressure_k
     result = simulate_cell_lift(scenario=perturbed(scenario, seed), material=m, method=method,
                                 pressure_kpa=pressure_kpa, seed=seed, num_links=num_links,
                                 plan=_PLANS[key], stop_when_dropped=True)
-    return bool(result.summary["held"])
+    return outcome(result)
 
 
 def quasi_static_trial(scenario: Scenario, material_number: int, method: str,
@@ -229,10 +247,11 @@ def quasi_static_trial(scenario: Scenario, material_number: int, method: str,
     from cell.quasi_static import required_margin_N
     from planning.materials import material
 
-    return required_margin_N(pressure_kpa, material(material_number), method) >= 0.0
+    return bool(required_margin_N(pressure_kpa, material(material_number), method) >= 0.0)
 
 
-Trial = Callable[[Scenario, int, str, float, int, int], bool]
+Trial = Callable[[Scenario, int, str, float, int, int], "bool | tuple[bool, str]"]
+"""A trial: held (or (held, stage lost in)) from (scenario, material, method, kPa, seed, links)."""
 StaticHold = Callable[[Scenario, int, str, int], tuple[float, int]]
 MODELS: dict[str, tuple[Trial, StaticHold]] = {
     "planar": (planar_trial, simulated_static_hold),
@@ -251,6 +270,7 @@ class _Trials:
         self.base_seed = base_seed
         self.trial = trial
         self.log: list[tuple[float, int, bool, float]] = []
+        self.lost_in: list[str] = []
         self.cache: dict[tuple[float, int], bool] = {}
 
     def __call__(self, pressure: float, i: int) -> bool:
@@ -261,13 +281,15 @@ class _Trials:
             t0 = time.perf_counter()
             seed = self.base_seed + i
             try:
-                held = self.trial(*self.args, pressure, seed, self.num_links)
+                out = self.trial(*self.args, pressure, seed, self.num_links)
             except SimulationDivergedError as err:
                 raise SimulationDivergedError(
                     f"trial of material {self.args[1]}, method {self.args[2]} at {pressure:g} kPa "
                     f"(seed {seed}) diverged: {err}") from None
+            held, lost_in = (bool(out[0]), out[1]) if isinstance(out, tuple) else (bool(out), "")
             self.cache[key] = held
             self.log.append((pressure, self.base_seed + i, held, time.perf_counter() - t0))
+            self.lost_in.append(lost_in)
         return self.cache[key]
 
     def all_succeed(self, pressure: float, confirm: int) -> bool:
@@ -333,7 +355,8 @@ def search_task(scenario: Scenario, material_number: int, method: str, protocol:
     p_min = run(trials, p0, confirm)
     return SearchResult(material=material_number, method=method, protocol=protocol,
                         p_min_kpa=p_min, runs=len(trials.log) + p0_runs, p0_kpa=p0,
-                        wall_s=time.perf_counter() - t0, trials=trials.log, p0_runs=p0_runs)
+                        wall_s=time.perf_counter() - t0, trials=trials.log, p0_runs=p0_runs,
+                        lost_in=trials.lost_in)
 
 
 def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], protocol: str,

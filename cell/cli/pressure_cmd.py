@@ -74,15 +74,17 @@ def study_table(results, estimates):
 
 
 def trial_table(results):
-    """Every run of every search: the static-hold runs' count and each trial's pressure, seed,
-    outcome and wall time, in the order run."""
+    """Every trial of every search: pressure, seed, outcome, the stage in which the strip was
+    lost (grasp, lift, hold; empty if held) and wall time, in the order run."""
     import pandas as pd
 
     rows = [{"material": r.material, "method": r.method, "order": i, "pressure_kpa": p,
-             "seed": seed, "held": held, "wall_s": wall}
-            for r in results for i, (p, seed, held, wall) in enumerate(r.trials)]
+             "seed": seed, "held": held, "lost_in": lost, "wall_s": wall}
+            for r in results
+            for i, ((p, seed, held, wall), lost) in enumerate(zip(r.trials, r.lost_in,
+                                                                   strict=True))]
     return pd.DataFrame(rows, columns=["material", "method", "order", "pressure_kpa", "seed",
-                                       "held", "wall_s"])
+                                       "held", "lost_in", "wall_s"])
 
 
 def bar_chart(table, title: str):
