@@ -66,7 +66,7 @@ scale`` (see there for the resolution and the strip discretisation it used). Eve
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import cast
+from typing import NamedTuple, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -266,12 +266,9 @@ class PneumaticGripper(LeafSystem):
         self._gripper_template = ExternallyAppliedSpatialForce()
         self._gripper_template.body_index = gripper_body.index()
         self._gripper_template.p_BoBq_B = np.zeros(3)  # type: ignore[assignment]
-        self._X_GTc = X_GTc
-        self._X_SW = strip.X_WS.inverse()
         self._R_WS = strip.X_WS.rotation().matrix()
         self._ex = self._R_WS[:, 0].copy()
         self._ez = self._R_WS[:, 2].copy()
-        self._p_WS = strip.X_WS.translation()
         self._P = float(pressure_kpa)
         self._t_on = float(t_air_on_s)
         self._porous = porous_factor(pressure_kpa, strip.thickness_m, porous, c)
@@ -287,24 +284,24 @@ class PneumaticGripper(LeafSystem):
         self._ell = np.asarray(strip.lengths_m, dtype=np.float64)
         self._half_t = 0.5 * strip.thickness_m
         self._half_ell = 0.5 * self._ell
-        self._zero_nodes = np.zeros(strip.num_links + 1, dtype=np.complex128)
         self._n_links = strip.num_links
         self._thickness = strip.thickness_m
         self._Rf = c.face_radius_m
         self._standoff = c.grid_standoff_m
         self._exit_gap = c.exit_gap_m
         self._spread = c.jet_spread_tan
-        self._zc = 0.5 * c.exit_gap_m
         self._vib_rate = c.vibration_rate_hz
-        self._turbulence = c.turbulence_intensity
+        self._i_turbulence = 1j * c.turbulence_intensity
         # law 5's drag at full pressure = drag_factor * overlap / (b (R + d))
         self._drag_factor = (self._jet_scale * self._J0 * c.face_radius_m * 0.5
                              * c.drag_coefficient * strip.width_m)
         R_GTc = X_GTc.rotation().matrix()
         self._R_GTc_xz = np.ascontiguousarray(R_GTc[:, [0, 2]])
         self._p_GTc = X_GTc.translation().copy()
-        self._R_SW = self._X_SW.rotation().matrix()
-        self._p_SW = self._X_SW.translation().copy()
+        X_SW = strip.X_WS.inverse()
+        self._R_SW = X_SW.rotation().matrix()
+        self._p_SW = X_SW.translation().copy()
+        self._zero_nodes = np.zeros(strip.num_links + 1, dtype=np.complex128)
         self._law_P = float("nan")
         self._law = (0.0, 1.0)
         nq = strip.planar_joint.num_positions() + strip.num_actuators
@@ -365,12 +362,21 @@ class PneumaticGripper(LeafSystem):
     def _kinematics(self, q: FloatArray) -> tuple[NDArray[np.complex128], ...]:
         """Planar kinematics in S's x-z plane as complex numbers x + i z: the links' unit
         tangents e = exp(i phi), the nodes (N + 1) and the link centres (N)."""
-        e = np.exp(1j * np.cumsum(q[2:]))  # q[2] is the root link's angle, q[3:] the joints'
+        # q[2] is the root link's angle, q[3:] the joints'. np.add.accumulate is np.cumsum
+        # without its Python wrapper (a few us a call on these small arrays).
+        e = np.exp(1j * np.add.accumulate(q[2:]))
         d = self._ell * e
         nodes = self._zero_nodes.copy()
-        np.cumsum(d, out=nodes[1:])
-        nodes += q[0] + 1j * (q[1] + self._half_t)
+        np.add.accumulate(d, out=nodes[1:])
+        nodes += complex(q[0], q[1] + self._half_t)
         return e, nodes, nodes[1:] - 0.5 * d
+
+    def _tcp_S(self, R_SG: FloatArray, p_SG: FloatArray) -> tuple[FloatArray, complex]:
+        """The classic TCP's axes x_T, z_T (out of the face) as the columns of a (3, 2) array and
+        its origin p_STc in S's x-z plane as complex x + i z (m), from the gripper's pose in
+        S."""
+        p_x, _, p_z = (R_SG @ self._p_GTc + p_SG).tolist()
+        return R_SG @ self._R_GTc_xz, complex(p_x, p_z)
 
     def link_forces_S(self, q: FloatArray, X_SG: RigidTransform, t: float,
                       ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -380,12 +386,13 @@ class PneumaticGripper(LeafSystem):
             (suction (N, 2), jet + vibration (N, 2), link centres (N, 2)), N, m.
         """
         e, _, centres = self._kinematics(np.asarray(q, dtype=np.float64))
-        suction, jet = self._link_forces(e, centres, X_SG, t)
-
-        def xz(w: NDArray[np.complex128]) -> FloatArray:
-            return np.column_stack((w.real, w.imag))
-
-        return xz(suction), xz(jet), xz(centres)
+        u, p_STc = self._tcp_S(X_SG.rotation().matrix(), X_SG.translation())
+        ii, suction, jet = self._link_forces(e, centres, u, p_STc, t)
+        f_suction = np.zeros((self._n_links, 2))
+        f_suction[ii, 0], f_suction[ii, 1] = np.real(suction), np.imag(suction)
+        f_jet = np.zeros((self._n_links, 2)) if jet is None else np.column_stack(
+            (jet.real, jet.imag))
+        return f_suction, f_jet, np.column_stack((centres.real, centres.imag))
 
     def _suction_law(self, P: float) -> tuple[float, float]:
         """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised."""
@@ -399,68 +406,65 @@ class PneumaticGripper(LeafSystem):
         return self._law
 
     def _link_forces(self, e: NDArray[np.complex128], centres: NDArray[np.complex128],
-                     X_SG: RigidTransform | tuple[FloatArray, FloatArray], t: float,
-                     ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-        """(suction, jet + vibration) on each link, complex x + i z in S (laws 2-7).
+                     u: FloatArray, p_STc: complex, t: float,
+                     ) -> tuple[NDArray[np.intp], list[complex], NDArray[np.complex128] | None]:
+        """The suction and the jet + vibration on the links each reaches, complex x + i z in S
+        (laws 2-7).
 
-        ``X_SG``: the gripper's pose in S, as a RigidTransform or as (R_SG (3, 3), p_SG (3,)).
-        The hot path: every array operation here runs once per plant step, so the arithmetic
-        is done on the few links each law can reach (suction: inside the footprint; jet:
-        outside it, within the jet's band), and the per-step constants are hoisted into
+        ``u`` and ``p_STc``: the classic TCP's axes x_T, z_T (out of the face; the columns of
+        u, in S) and origin (complex x + i z in S's x-z plane). The hot path: every array
+        operation here runs once per plant step, so the suction is computed on the few links it
+        reaches (inside the footprint), the jet (which most links outside it can reach) on all
+        links with no candidate selection, and the per-step constants are hoisted into
         ``__init__``.
+
+        Returns:
+            (links ii, the suction on them, the jet + vibration on every link (zero inside the
+            footprint; None: no jet)).
         """
-        n_links = self._n_links
-        suction = np.zeros(n_links, dtype=np.complex128)
-        jet = np.zeros(n_links, dtype=np.complex128)
         P = self.pressure_at(t)
         if P <= 0.0:
-            return suction, jet
-        if isinstance(X_SG, RigidTransform):
-            R_SG, p_SG = X_SG.rotation().matrix(), X_SG.translation()
-        else:
-            R_SG, p_SG = X_SG
-        # the classic TCP's x_T and z_T (out of the face) in S's x-z, and its origin
-        u = R_SG @ self._R_GTc_xz  # columns x_T, z_T
-        p = R_SG @ self._p_GTc + p_SG
-        uT = complex(u[0, 0], u[2, 0])
-        nT = complex(u[0, 1], u[2, 1])
-        rel = centres - complex(p[0], p[2])
-        s = rel.real * uT.real + rel.imag * uT.imag
-        z = rel.real * nT.real + rel.imag * nT.imag
+            return _NO_LINKS, [], None
+        # (s, z) = rel . (x_T, z_T): both rows at once (u[0], u[2]: the axes' x_S and z_S)
+        rel = centres - p_STc
+        s, z = rel.real * u[0][:, None] + rel.imag * u[2][:, None]
+        (x_x, z_x), _, (x_z, z_z) = u.tolist()
+        x_T, z_T = complex(x_x, x_z), complex(z_x, z_z)
         abs_s = np.abs(s)
         Rf = self._Rf
-        ii = np.flatnonzero((abs_s < Rf) & (z > -self._thickness))
+        ii = ((abs_s < Rf) & (z > -self._thickness)).nonzero()[0]
+        suction = []
         if ii.size:
+            # the few links under the face one by one (cheaper than a dozen array operations):
+            # F(g) G(s) l_p along -z_T, g = max(z - t/2, 0) + standoff, l_p = |e . x_T| ell
             F_pl, gc2 = self._suction_law(P)
-            g = np.maximum(z[ii] - self._half_t, 0.0) + self._standoff
-            ei = e[ii]
-            proj = np.abs(ei.real * uT.real + ei.imag * uT.imag)
-            mag = (F_pl * proj * self._ell[ii]) * np.interp(s[ii], self._s_tab, self._G_tab) \
-                / (1.0 + g * g / gc2)
-            suction[ii] = -mag * nT
+            half_t, standoff = self._half_t, self._standoff
+            for G_i, z_i, e_i, ell_i in zip(
+                    np.interp(s[ii], self._s_tab, self._G_tab).tolist(), z[ii].tolist(),
+                    e[ii].tolist(), self._ell[ii].tolist(), strict=True):
+                g = max(z_i - half_t, 0.0) + standoff
+                proj = abs(e_i.real * x_T.real + e_i.imag * x_T.imag)
+                suction.append(-((F_pl * proj * ell_i) * G_i / (1.0 + g * g / gc2)) * z_T)
+        jet = None
         if self._jet_scale > 0.0:
-            # candidates: outside the footprint and within the widest band the jet can have
-            # there (centre zc, half-width b/2, plus the link's half projection <= ell/2)
+            # on every link (most can reach the band): the band at d = |s| - R past the rim
+            # spans z_T in [-spread d, h_e + spread d] (width b, centred h_e / 2) and a link
+            # covers z +- half of z_T; links inside the footprint (d < 0) get none.
             d = abs_s - Rf
-            cand = np.flatnonzero((d >= 0.0) & (np.abs(z - self._zc) <= self._half_ell
-                                                + 0.5 * self._exit_gap + self._spread * d))
-            if cand.size:
-                dc, zc_, ec = d[cand], z[cand], e[cand]
-                half = self._half_ell[cand] * np.abs(ec.real * nT.real + ec.imag * nT.imag)
-                b = self._exit_gap + 2.0 * self._spread * dc
-                overlap = (np.minimum(zc_ + half, self._zc + 0.5 * b)
-                           - np.maximum(zc_ - half, self._zc - 0.5 * b))
-                keep = overlap > 0.0
-                if keep.any():
-                    hh = cand[keep]
-                    ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens
-                    drag = (self._drag_factor * ramp * ramp) * overlap[keep] / (
-                        b[keep] * (Rf + dc[keep]))
-                    k = int(t * self._vib_rate) % self._xi.shape[0]
-                    fluct = self._turbulence * drag * self._xi[k, hh]
-                    # along the jet (+-x_T) and normal to the link (i e = (-sin, cos))
-                    jet[hh] = drag * np.sign(s[hh]) * uT + fluct * 1j * e[hh]
-        return suction, jet
+            half = self._half_ell * np.abs((e * z_T.conjugate()).real)
+            spread_d = self._spread * d
+            top = self._exit_gap + spread_d
+            # min(z + half, top) - max(z - half, -spread d)
+            overlap = np.maximum(np.minimum(z + half, top) + np.minimum(half - z, spread_d), 0.0)
+            ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 while the valve opens
+            C = self._drag_factor * ramp * ramp
+            # drag = C overlap / (b (R + d)), R + d = |s|, b = top + spread d
+            drag_C = np.divide(overlap, (top + spread_d) * abs_s, out=np.zeros(self._n_links),
+                               where=d >= 0.0)
+            k = int(t * self._vib_rate) % self._xi.shape[0]
+            # along the jet (+-x_T) and, the vibration, normal to the link (i e = (-sin, cos))
+            jet = drag_C * (np.sign(s) * (C * x_T) + (C * self._i_turbulence) * self._xi[k] * e)
+        return ii, suction, jet
 
     def _calc_cache(self, context: Context, value: AbstractValue) -> None:
         """Everything the outputs need, once per context change: the link forces (S x-z), the
@@ -470,30 +474,34 @@ class PneumaticGripper(LeafSystem):
             value.set_value(_NO_FORCES)
             return
         q = cast(FloatArray, self.strip_state.Eval(context))[: self._nq]
-        X_WG = self._gripper_pose(context)
-        M = X_WG.GetAsMatrix34()
+        M = self._gripper_pose(context).GetAsMatrix34()  # X_WG
         R_SG = self._R_SW @ M[:, :3]
         p_SG = self._R_SW @ M[:, 3] + self._p_SW
+        u, p_STc = self._tcp_S(R_SG, p_SG)
         e, nodes, centres = self._kinematics(q)
-        suction, jet = self._link_forces(e, centres, (R_SG, p_SG), t)
-        f = suction + jet if self._jet_scale > 0.0 else suction
+        ii, suction, jet = self._link_forces(e, centres, u, p_STc, t)
+        f = np.zeros(self._n_links, dtype=np.complex128) if jet is None else jet
+        f[ii] = suction  # the jet is zero there
         # J^T F of the planar chain: the root's (x_S, z_S) take the sum of the forces, the root
         # angle and joint j (about -y_S at node j, positive lifting) the moment of the forces
         # on links j ... N-1 about node j, sum Im(conj(c - n_j) f) = (c_x - n_x) f_z - ...
-        F = np.cumsum(f[::-1])[::-1]
-        M_n = np.cumsum((centres.conjugate() * f).imag[::-1])[::-1]
+        F = np.add.accumulate(f[::-1])[::-1]
+        M_n = np.add.accumulate((centres.conjugate() * f).imag[::-1])[::-1]
         gen = np.empty(self._nq)
         gen[0] = F[0].real
         gen[1] = F[0].imag
-        gen[2:] = M_n - (nodes[:-1].conjugate() * F).imag
+        np.subtract(M_n, (nodes[:-1].conjugate() * F).imag, out=gen[2:])
         reaction = None
-        F_G = -complex(suction.sum())
+        f_suction = np.zeros(self._n_links, dtype=np.complex128)
+        f_suction[ii] = suction
+        F_G = -complex(f_suction.sum())
         if F_G != 0.0:
             # The reaction -suction at the link centres (y_S = 0), about the gripper's origin
             # (at y_S = y_G), in S, then in W.
-            m_y = -float((suction * (centres - complex(p_SG[0], p_SG[2])).conjugate()
+            p_SG_x, y_SG, p_SG_z = p_SG.tolist()
+            m_y = -float((f_suction * (centres - complex(p_SG_x, p_SG_z)).conjugate()
                           ).imag.sum())
-            ry = -p_SG[1]
+            ry = -y_SG
             reaction = self._R_WS6 @ np.array([ry * F_G.imag, -m_y, -ry * F_G.real,
                                                F_G.real, 0.0, F_G.imag])
         value.set_value(_AirForces(f, gen, reaction))
@@ -560,8 +568,7 @@ class PneumaticGripper(LeafSystem):
         output.set_value(forces)
 
 
-@dataclass(frozen=True)
-class _AirForces:
+class _AirForces(NamedTuple):
     """The cached air forces: per link, complex x + i z in S (None: air off), the strip's
     generalized forces (instance order) and the gripper's reaction wrench in W [tau; f] about
     its origin (None: no suction)."""
@@ -572,6 +579,7 @@ class _AirForces:
 
 
 _NO_FORCES = _AirForces(None, None, None)
+_NO_LINKS = np.zeros(0, dtype=np.intp)
 
 
 _ZERO3 = np.zeros(3)
