@@ -483,7 +483,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
         else air_update_period_s)
     builder.AddSystem(air)
     builder.Connect(plant.get_state_output_port(strip.model_instance), air.strip_state)
-    builder.Connect(plant.get_state_output_port(), air.plant_state)
+    builder.Connect(scene_graph.get_query_output_port(), air.geometry_query)
     if (AIR_FORCE_OUTPUT if air_output is None else air_output) == "spatial":
         builder.Connect(air.forces, plant.get_applied_spatial_force_input_port())
     else:

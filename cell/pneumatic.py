@@ -71,6 +71,7 @@ from typing import NamedTuple, cast
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.common.value import AbstractValue
+from pydrake.geometry import FrameId, QueryObject
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
@@ -207,8 +208,8 @@ class PneumaticGripper(LeafSystem):
         strip_state: the strip model instance's state (plant.get_state_output_port(instance)).
         body_poses (without ``plant``): plant.get_body_poses_output_port() (only the gripper
             body is read).
-        plant_state (with ``plant``): plant.get_state_output_port() (the gripper's pose is
-            computed from its positions).
+        geometry_query (with ``plant``): the plant's SceneGraph's get_query_output_port() (the
+            gripper's pose is read from the frame poses of the plant's current state).
     Output ports (connect EITHER the first two OR ``forces``, never both):
         generalized_forces: the air forces on the strip's links as generalized forces, J^T F
             (the plant's num_velocities(), zero outside the strip's velocities; to the plant's
@@ -307,19 +308,18 @@ class PneumaticGripper(LeafSystem):
         nq = strip.planar_joint.num_positions() + strip.num_actuators
         self._nq = nq
         self.strip_state = self.DeclareVectorInputPort("strip_state", 2 * nq)
-        self._plant = plant
-        self._gripper_body = gripper_body
+        self._gripper_frame_id: FrameId | None = None
         if plant is None:
             self.body_poses = self.DeclareAbstractInputPort(
                 "body_poses", AbstractValue.Make([RigidTransform()]))
         else:
-            # The gripper's pose by forward kinematics in a private plant context: reading it
-            # from the plant's body-poses port would convert every body's pose to Python at
-            # every step.
-            self._plant_context = plant.CreateDefaultContext()
-            self._plant_nq = plant.num_positions()
-            self.plant_state = self.DeclareVectorInputPort(
-                "plant_state", plant.num_multibody_states())
+            # The gripper's pose as SceneGraph has it for the plant's current state (the plant's
+            # own kinematics, which its contact queries evaluate anyway): the plant's body-poses
+            # port would convert every body's pose to Python at every step, and forward
+            # kinematics in a private plant context would recompute every body's pose.
+            self._gripper_frame_id = plant.GetBodyFrameIdOrThrow(gripper_body.index())
+            self.geometry_query = self.DeclareAbstractInputPort(
+                "geometry_query", AbstractValue.Make(QueryObject()))
         self._cache = self.DeclareCacheEntry(
             "air forces", ValueProducer(allocate=lambda: AbstractValue.Make(_NO_FORCES),
                                         calc=self._calc_cache))
@@ -507,11 +507,10 @@ class PneumaticGripper(LeafSystem):
         value.set_value(_AirForces(f, gen, reaction))
 
     def _gripper_pose(self, context: Context) -> RigidTransform:
-        if self._plant is None:
+        if self._gripper_frame_id is None:
             return cast(list, self.body_poses.Eval(context))[self._gripper_ordinal]
-        x = cast(FloatArray, self.plant_state.Eval(context))
-        self._plant.SetPositions(self._plant_context, x[: self._plant_nq])
-        return self._plant.EvalBodyPoseInWorld(self._plant_context, self._gripper_body)
+        query = cast(QueryObject, self.geometry_query.Eval(context))
+        return query.GetPoseInWorld(self._gripper_frame_id)
 
     def _calc_generalized(self, context: Context, output: BasicVector) -> None:
         air = cast(_AirForces, self._cache.Eval(context))
