@@ -133,16 +133,15 @@ class Nano17Sensor(LeafSystem):
                                                 {self.discrete_state_ticket(self._state)})
 
     def _sample(self, context: Context, state: DiscreteValues) -> None:
+        # Drake fills ``state`` with the current values before the update: only the raw wrench
+        # and, at the tare, the bias and the flag are written, in place.
         F = cast(list, self.reaction_forces.Eval(context))[self._joint_ordinal]
-        raw = np.concatenate([F.translational(), F.rotational()])
-        x = state.get_mutable_vector(self._state)
-        old = context.get_discrete_state(self._state).value()
-        new = old.copy()
-        new[:6] = raw
-        if old[12] < 0.5 and context.get_time() >= self._t_tare - 1e-12:
-            new[6:12] = raw
-            new[12] = 1.0
-        x.SetFromVector(new)
+        x = state.get_mutable_vector(self._state).get_mutable_value()
+        x[:3] = F.translational()
+        x[3:6] = F.rotational()
+        if x[12] < 0.5 and context.get_time() >= self._t_tare - 1e-12:
+            x[6:12] = x[:6]
+            x[12] = 1.0
 
     def _calc_raw(self, context: Context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._state).value()[:6])
@@ -150,15 +149,14 @@ class Nano17Sensor(LeafSystem):
     def _calc_wrench(self, context: Context, output: BasicVector) -> None:
         x = context.get_discrete_state(self._state).value()
         bias = self._payload if self._payload is not None else x[6:12]
-        out = np.empty(8)
+        out = output.get_mutable_value()
         if self._quantised:
             out[:6], saturated = quantise(x[:6] - bias, self._spec)
             out[6] = float(saturated)
         else:
-            out[:6] = x[:6] - bias
+            np.subtract(x[:6], bias, out=out[:6])
             out[6] = 0.0
         out[7] = x[12]
-        output.SetFromVector(out)
 
 
 def payload_wrench(mass_kg: float, p_SC_S: FloatArray, R_WS: FloatArray,
