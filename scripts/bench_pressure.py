@@ -44,11 +44,12 @@ def main() -> None:
         print(f"  {workers} worker(s): {walls[workers]:7.1f} s wall, {runs} runs, "
               f"{busy:7.1f} s of search time ({busy / walls[workers]:.2f} searches busy "
               f"on average)", flush=True)
-    first = args.workers[0]
-    for workers in args.workers[1:]:
-        same = tables[workers] == tables[first]
-        print(f"  speed-up {first} -> {workers} workers: {walls[first] / walls[workers]:.2f} x; "
-              f"same results: {same}")
+    base = min(args.workers)
+    for workers in sorted(args.workers):
+        if workers != base:
+            same = tables[workers] == tables[base]
+            print(f"  speed-up {base} -> {workers} workers: {walls[base] / walls[workers]:.2f} x; "
+                  f"same results: {same}")
     print("  results (material, method, p_min kPa, runs):")
     for row in tables[args.workers[-1]]:
         print(f"    {row[0]} {row[1]} {row[2]:g} {row[3]}")
