@@ -1,7 +1,7 @@
 """Simulation of the lift: the strip on the table, the gripper on a carrier, the Nano17 reading.
 
 ``simulate_lift(material=..., method=..., pressure_kpa=..., seed=...)`` builds a discrete
-MultibodyPlant (point contact, SAP with the ``lagged`` approximation, 1 ms step) holding
+MultibodyPlant (point contact, SAP with the ``lagged`` approximation, 2 ms step) holding
 
 - the table (``models/table/table.sdf``) welded to the world, its covering given the
   friction that pairs with the strip to the material's k (``cell.strip.friction_split``);
@@ -114,7 +114,7 @@ DIVERGENCE_SPEED_M_PER_S = 50.0
 """A blow-up: a translational generalized velocity beyond this (m/s), a robot or carrier joint
 rate beyond this (rad/s), or a strip joint rate beyond it divided by the strip's shortest link
 (rad/s: the speed that rate gives that link's far end). A 10 mm link snapping onto the grid
-turns at up to ~100 rad/s (1 m/s at its tip), which is physical, not a blow-up."""
+turns at up to about 100 rad/s (1 m/s at its tip), which is physical, not a blow-up."""
 
 
 class SimulationDivergedError(NoResultError):
@@ -600,7 +600,8 @@ def _make_monitor(plant: MultibodyPlant, v_limits: FloatArray) -> Callable:
         if not np.all(np.isfinite(x)) or np.any(np.abs(x[nq:]) > v_limits):
             raise SimulationDivergedError(
                 f"diverged at t = {root_context.get_time():.4f} s (non-finite state, or a "
-                f"velocity beyond {DIVERGENCE_SPEED_M_PER_S:g} m/s)")
+                f"velocity beyond its limit: {DIVERGENCE_SPEED_M_PER_S:g} m/s, or that over the "
+                f"strip's shortest link for its joint rates)")
         return EventStatus.DidNothing()
 
     return monitor

@@ -278,7 +278,7 @@ class PneumaticGripper(LeafSystem):
         self._P = float(pressure_kpa)
         self._release = None if release is None else (float(release[0]), float(release[1]))
         self._t_on = float(t_air_on_s)
-        self._porous = porous_factor(pressure_kpa, strip.thickness_m, porous, c)
+        self._is_porous = bool(porous)
         self._jet_scale = (1.0 - c.g2_redirected_fraction) if redirect else 1.0
         self._s_tab, self._G_tab = face_weight_table(c, strip.width_m)
         Q = supply_flow_m3_per_s(pressure_kpa, c)
@@ -387,28 +387,14 @@ class PneumaticGripper(LeafSystem):
         p_x, _, p_z = (R_SG @ self._p_GTc + p_SG).tolist()
         return R_SG @ self._R_GTc_xz, complex(p_x, p_z)
 
-    def link_forces_S(self, q: FloatArray, X_SG: RigidTransform, t: float,
-                      ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Air forces on the links in S's x-z plane.
-
-        Returns:
-            (suction (N, 2), jet + vibration (N, 2), link centres (N, 2)), N, m.
-        """
-        e, _, centres = self._kinematics(np.asarray(q, dtype=np.float64))
-        u, p_STc = self._tcp_S(X_SG.rotation().matrix(), X_SG.translation())
-        ii, suction, jet = self._link_forces(e, centres, u, p_STc, t)
-        f_suction = np.zeros((self._n_links, 2))
-        f_suction[ii, 0], f_suction[ii, 1] = np.real(suction), np.imag(suction)
-        f_jet = np.zeros((self._n_links, 2)) if jet is None else np.column_stack(
-            (jet.real, jet.imag))
-        return f_suction, f_jet, np.column_stack((centres.real, centres.imag))
-
     def _suction_law(self, P: float) -> tuple[float, float]:
-        """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised."""
+        """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised; the
+        porous factor (law 4) at the same pressure (its Lambda grows with the flow)."""
         if self._law_P != P:
             c = self._c
             Q = supply_flow_m3_per_s(P, c)
-            self._law = (c.suction_scale * plateau_force_N(P, c) * self._porous,
+            leak = porous_factor(P, self._strip.thickness_m, self._is_porous, c)
+            self._law = (c.suction_scale * plateau_force_N(P, c) * leak,
                          c.rho_air_kg_per_m3 * Q * Q / (8.0 * np.pi**2 * c.inner_radius_m**2
                                                         * P * 1e3))
             self._law_P = P

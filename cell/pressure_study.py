@@ -191,8 +191,8 @@ def outcome(result) -> tuple[bool, str]:
     if not summary["grasped"]:
         return False, "grasp"
     t_drop = summary["t_drop_s"]
-    if t_drop is None:
-        return False, "hold"
+    if t_drop is None:  # held during the grasp, lost before the lift began
+        return False, "grasp"
     return False, str(result.schedule.stage(np.array([t_drop]))[0])
 
 
@@ -322,11 +322,14 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
     def ok(k: int, i: int) -> bool:
         return trials(p0 + STEP_KPA * k, i)
 
+    k_max = math.floor((MAX_PRESSURE_KPA - p0) / STEP_KPA + 1e-9)
+    if k_max < 1:
+        return math.inf
     lo, hi = 0, 1
     while not ok(hi, 0):
-        lo, hi = hi, 2 * hi
-        if p0 + STEP_KPA * hi > MAX_PRESSURE_KPA:
+        if hi == k_max:
             return math.inf
+        lo, hi = hi, min(2 * hi, k_max)
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if ok(mid, 0):
@@ -337,7 +340,7 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
     for i in range(1, confirm + 1):
         while not ok(k, i):
             k += 1
-            if p0 + STEP_KPA * k > MAX_PRESSURE_KPA:
+            if k > k_max:
                 return math.inf
     return p0 + STEP_KPA * k
 
@@ -374,9 +377,7 @@ def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], p
     if model not in MODELS:
         raise InputError("--model", "one of " + ", ".join(MODELS), model)
     trial, static_hold = MODELS[model]
-    # the heaviest searches first (higher material numbers hold heavier strips), so that the
-    # last worker to finish is not left with a long one
-    order = sorted(((n, m) for n in materials for m in methods), key=lambda nm: -nm[0])
+    order = [(n, m) for n in materials for m in methods]
     jobs = {executor.submit(search_task, scenario, n, m, protocol, confirm, num_links,
                             base_seed, trial, static_hold): (n, m) for n, m in order}
     done: dict[tuple[int, str], SearchResult] = {}
@@ -386,6 +387,18 @@ def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], p
         if progress is not None:
             progress(k, len(jobs), result)
     return [done[(n, m)] for n in materials for m in methods]
+
+
+def shutdown_executor(executor) -> None:
+    """Cancels what is still queued and lets go of the workers: a local pool, or a Dask
+    ``ClientExecutor`` (whose ``shutdown`` takes no ``cancel_futures``; its client is closed)."""
+    try:
+        executor.shutdown(wait=False, cancel_futures=True)
+    except TypeError:
+        executor.shutdown(wait=False)
+    client = getattr(executor, "_client", None)
+    if client is not None:
+        client.close()
 
 
 def make_executor(*, workers: int, scheduler: str | None):

@@ -50,6 +50,12 @@ def main() -> None:
             same = tables[workers] == tables[base]
             print(f"  speed-up {base} -> {workers} workers: {walls[base] / walls[workers]:.2f} x; "
                   f"same results: {same}")
+    if 2 in walls:
+        print(f"  goal <= 600 s with 2 workers: {'met' if walls[2] <= 600 else 'NOT met'} "
+              f"({walls[2]:.0f} s)")
+    if 1 in walls and 2 in walls:
+        ratio = walls[1] / walls[2]
+        print(f"  goal speed-up >= 1.7 x: {'met' if ratio >= 1.7 else 'NOT met'} ({ratio:.2f} x)")
     print("  results (material, method, p_min kPa, runs):")
     for row in tables[args.workers[-1]]:
         print(f"    {row[0]} {row[1]} {row[2]:g} {row[3]}")

@@ -9,6 +9,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -98,6 +99,7 @@ def test_cli_quasi_static_study(tmp_path):
     trials = pd.read_csv(tmp_path / "results_trials.csv")
     assert set(trials.columns) >= {"material", "method", "pressure_kpa", "seed", "held"}
     # every search ends with its confirmed pressure: all its trials there held
+    assert np.isfinite(table.p_min_kpa).all()
     for (n, m), sub in trials.groupby(["material", "method"]):
         p_min = table[(table.material == n) & (table.method == m)].p_min_kpa.item()
         assert sub[sub.pressure_kpa == p_min].held.all() and len(sub) == table[
@@ -109,6 +111,7 @@ def test_cli_quasi_static_study(tmp_path):
     (["--method", "E"], "--method"),
     (["--protocol", "guess"], "--protocol"),
     (["--scheduler", "tcp://127.0.0.1:9"], "--scheduler"),
+    (["--seed", "-1"], "--seed"),
 ])
 def test_cli_bad_input(tmp_path, args, field):
     out = tmp_path / "results.csv"
@@ -177,7 +180,7 @@ def test_release_follows_its_law_and_loses_the_strip():
 
 
 def _nominal_path_for_test(m):
-    """A short lift (T2's first 20 mm) of the shifted TCP: enough to hang the strip's end."""
+    """T2's first 20 mm of lift: enough to hang the strip's gripped end off the covering."""
     from planning.paths import LiftPath, lift_path
 
     path = lift_path("T2", strip_length_m=m.length_m, k=m.k_covering, thickness_m=m.thickness_m)
@@ -187,7 +190,7 @@ def _nominal_path_for_test(m):
 
 
 @pytest.mark.slow
-def test_simulated_static_hold_lies_below_the_lifting_pressure():
+def test_simulated_static_hold_is_on_the_grid_and_at_most_the_quasi_static_hold():
     """P0 by simulation is on the 5 kPa grid, at least 5 kPa, and not above the quasi-static
     hold's f N(P) = weight pressure + 5 (the simulated strip holds at less: 25 vs 40 kPa for
     material 2; see the README's results)."""
@@ -220,3 +223,34 @@ def test_protocols_agree_when_trials_differ():
     assert bisect.runs < paper.runs
     assert sum(p == expected for p, _, _, _ in paper.trials) == 11
     print(f"answer {expected:g} kPa; runs paper {paper.runs}, bisect {bisect.runs}")
+
+
+def test_cli_on_a_dask_cluster(tmp_path):
+    """The command line end to end on a LocalCluster (its executor has no cancel_futures)."""
+    distributed = pytest.importorskip("dask.distributed")
+    out = tmp_path / "results.csv"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        r = dexlift("pressure", "--model", "quasi-static", "--material", "2", "--method", "all",
+                    "--scheduler", cluster.scheduler_address, "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert len(pd.read_csv(out)) == 4
+
+
+def test_bisect_reaches_the_top_of_the_range():
+    """A strip that only holds at 590 kPa (P0 = 15: the grid 15 + 5 k) is found by both
+    protocols; with P0 at the top no trial above 600 kPa is run."""
+
+    def trial(scenario, number, method, pressure, seed, links):
+        assert pressure <= 600.0
+        return pressure >= 590.0
+
+    def hold_at(p0):
+        return lambda scenario, number, method, links: (p0, 0)
+
+    scenario = load_scenario()
+    for protocol in ("paper", "bisect"):
+        r = search_task(scenario, 2, "D", protocol, 2, 20, 0, trial, hold_at(15.0))
+        assert r.p_min_kpa == 590.0, protocol
+        top = search_task(scenario, 2, "D", protocol, 2, 20, 0, trial, hold_at(600.0))
+        assert top.p_min_kpa == math.inf and top.runs == 0, protocol

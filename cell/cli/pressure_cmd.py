@@ -112,7 +112,7 @@ def bar_chart(table, title: str):
 
 
 def run(args: argparse.Namespace) -> int:
-    from cell.pressure_study import make_executor, run_study
+    from cell.pressure_study import make_executor, run_study, shutdown_executor
     from cell.quasi_static import estimates as quasi_static
     from planning.materials import table1
 
@@ -124,6 +124,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--workers", "an integer >= 1", args.workers)
     if args.links < 2:
         raise InputError("--links", "an integer >= 2", args.links)
+    if args.seed < 0:
+        raise InputError("--seed", "an integer >= 0", args.seed)
     if args.output.suffix != ".csv":
         raise InputError("-o", "a file ending in .csv", str(args.output))
     scenario = scenario_from_args(args)
@@ -146,9 +148,9 @@ def run(args: argparse.Namespace) -> int:
                             base_seed=args.seed, model=args.model, executor=executor,
                             progress=progress)
     finally:
-        executor.shutdown(wait=False, cancel_futures=True)
-    if tty:
-        print(file=sys.stderr)
+        shutdown_executor(executor)
+        if tty:
+            print(file=sys.stderr)
     table = study_table(results, estimates)
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     fig = bar_chart(table, f"Minimum supply pressure ({args.protocol}, {args.trials} "
