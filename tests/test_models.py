@@ -308,7 +308,8 @@ def test_gripper_frames_and_yaml(variant: str, gripper_params: dict[str, float])
     grid = inspector.GetShape(geometries["grid_face"])
     housing = inspector.GetShape(geometries["housing"])
     assert isinstance(grid, Cylinder) and isinstance(housing, Cylinder)
-    assert grid.length() == pytest.approx(t_grid)
+    # the grid's contact shape is deeper than the 2 mm grid (see the SDF), its front at the face
+    assert grid.length() >= t_grid
     assert housing.radius() == pytest.approx(D / 2)
     rims = [n for n in geometries if n.startswith("grid_rim_")]
     if variant == "g1":
