@@ -12,9 +12,27 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 from cell.pressure_study import make_executor, run_study
 from cell.scenario import load_scenario
+
+
+def write_outputs(results, materials, out: Path, model: str, trials: int) -> None:
+    from cell.cli.pressure_cmd import bar_chart, study_table, trial_table
+    from cell.io import write_with
+    from cell.quasi_static import estimates
+    from planning.materials import table1
+
+    out.mkdir(parents=True, exist_ok=True)
+    table = study_table(results, estimates({n: table1()[n] for n in materials}))
+    write_with(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False,
+                                                            float_format="%.6g"))
+    write_with(out / "results_trials.csv", lambda tmp: trial_table(results).to_csv(
+        tmp, index=False, float_format="%.6g"))
+    fig = bar_chart(table, f"Minimum supply pressure (bisect, {trials} confirmations, {model}; "
+                    f"cf. paper Fig. 11)")
+    write_with(out / "results.png", lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
 
 
 def main() -> None:
@@ -24,13 +42,16 @@ def main() -> None:
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--model", default="planar", choices=["planar", "cell"])
     ap.add_argument("--trials", type=int, default=10)
+    ap.add_argument("--out", type=Path, default=None,
+                    help="also write the last run's results.csv, results_trials.csv and chart "
+                         "(as `dexlift pressure` does) into this directory")
     args = ap.parse_args()
     materials, methods = ([1, 2], ["A", "D"]) if args.quick else ([1, 2, 3, 4], list("ABCD"))
     scenario = load_scenario()
     print(f"pressure study: materials {materials}, methods {''.join(methods)}, bisect, "
           f"{args.trials} confirmations, {args.model} trials, 20 links; goal <= 600 s with 2 "
           f"workers, speed-up >= 1.7 x", flush=True)
-    walls, tables = {}, {}
+    walls, tables, last = {}, {}, None
     for workers in args.workers:
         t0 = time.perf_counter()
         with make_executor(workers=workers, scheduler=None) as executor:
@@ -38,6 +59,7 @@ def main() -> None:
                                 protocol="bisect", confirm=args.trials, num_links=20,
                                 base_seed=0, model=args.model, executor=executor)
         walls[workers] = time.perf_counter() - t0
+        last = results
         tables[workers] = [(r.material, r.method, r.p_min_kpa, r.runs) for r in results]
         runs = sum(r.runs for r in results)
         busy = sum(r.wall_s for r in results)
@@ -56,6 +78,8 @@ def main() -> None:
     if 1 in walls and 2 in walls:
         ratio = walls[1] / walls[2]
         print(f"  goal speed-up >= 1.7 x: {'met' if ratio >= 1.7 else 'NOT met'} ({ratio:.2f} x)")
+    if args.out is not None and last is not None:
+        write_outputs(last, materials, args.out, args.model, args.trials)
     print("  results (material, method, p_min kPa, runs):")
     for row in tables[args.workers[-1]]:
         print(f"    {row[0]} {row[1]} {row[2]:g} {row[3]}")
