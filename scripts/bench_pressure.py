@@ -43,7 +43,7 @@ def main() -> None:
     ap.add_argument("--model", default="planar", choices=["planar", "cell"])
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--out", type=Path, default=None,
-                    help="also write the last run's results.csv, results_trials.csv and chart "
+                    help="also write the first run's results.csv, results_trials.csv and chart "
                          "(as `dexlift pressure` does) into this directory")
     args = ap.parse_args()
     materials, methods = ([1, 2], ["A", "D"]) if args.quick else ([1, 2, 3, 4], list("ABCD"))
@@ -59,6 +59,8 @@ def main() -> None:
                                 protocol="bisect", confirm=args.trials, num_links=20,
                                 base_seed=0, model=args.model, executor=executor)
         walls[workers] = time.perf_counter() - t0
+        if args.out is not None and last is None:
+            write_outputs(results, materials, args.out, args.model, args.trials)
         last = results
         tables[workers] = [(r.material, r.method, r.p_min_kpa, r.runs) for r in results]
         runs = sum(r.runs for r in results)
@@ -78,8 +80,6 @@ def main() -> None:
     if 1 in walls and 2 in walls:
         ratio = walls[1] / walls[2]
         print(f"  goal speed-up >= 1.7 x: {'met' if ratio >= 1.7 else 'NOT met'} ({ratio:.2f} x)")
-    if args.out is not None and last is not None:
-        write_outputs(last, materials, args.out, args.model, args.trials)
     print("  results (material, method, p_min kPa, runs):")
     for row in tables[args.workers[-1]]:
         print(f"    {row[0]} {row[1]} {row[2]:g} {row[3]}")
