@@ -145,6 +145,25 @@ def _sim_cell(sc: Scenario, *, material: Material, X_WS, num_links: int, time_st
     return builder, cell
 
 
+def verified_plan(*, scenario: Scenario, material: Material,
+                  method: str) -> tuple[JointPlan, LiftPath]:
+    """The verified (JointPlan, LiftPath) of method A-D's trajectory in the scenario's cell
+    with the method's gripper.
+
+    Raises:
+        PlanningError: no verified plan (the message lists the verification's failures).
+    """
+    from planning.lift_plan import plan_and_verify
+
+    trajectory, gripper_name = METHODS[method]
+    planned = plan_and_verify(scenario=dataclasses.replace(scenario, gripper=gripper_name.upper()),
+                              material=material, method=trajectory)
+    if not planned.passed or planned.plan is None:
+        raise PlanningError(f"no verified plan for {trajectory}: "
+                            + "; ".join(planned.report.get("failures", [])), planned.report)
+    return planned.plan, planned.path
+
+
 def simulate_cell_lift(
     *,
     scenario: Scenario,
@@ -199,15 +218,7 @@ def simulate_cell_lift(
     sample_rate_hz = sim.sensor_rate_hz if sample_rate_hz is None else sample_rate_hz
     constants = constants or calibrated_constants()
 
-    if plan is None:
-        from planning.lift_plan import plan_and_verify
-
-        planned = plan_and_verify(scenario=sc, material=material, method=trajectory)
-        if not planned.passed or planned.plan is None:
-            raise PlanningError(f"no verified plan for {trajectory}: "
-                                + "; ".join(planned.report.get("failures", [])), planned.report)
-        plan = (planned.plan, planned.path)
-    joint_plan, path = plan
+    joint_plan, path = plan or verified_plan(scenario=sc, material=material, method=method)
 
     placement = sc.strip_placement()
     X_WS = RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)

@@ -23,7 +23,7 @@ P0, the least pressure that holds the strip statically at the end pose:
   pressure that lifts the strip (150 kPa, doubled until it does), then, ``RELEASE_DELAY_S``
   into the hold, the supply pressure decays as exp(-t / ``RELEASE_TAU_S``); P0 is the least
   pressure on the 5 kPa grid above the one at which the strip is lost (no longer held). One
-  or two runs per search, counted in ``runs``.
+  to three runs per search, counted in ``runs``.
 - quasi-static (``quasi_static_hold``, for ``quasi-static``): f N(P0) = the strip's weight,
   rounded down to 5 kPa.
 
@@ -218,22 +218,13 @@ def cell_trial(scenario: Scenario, material_number: int, method: str, pressure_k
                seed: int, num_links: int) -> tuple[bool, str]:
     """One simulated lift in the cell, the robot following its plan for the nominal placement
     while the strip lies perturbed: ``outcome``."""
-    from cell.cell_sim import simulate_cell_lift
-    from cell.lift_sim import METHODS
-    from planning.joint_plan import PlanningError
-    from planning.lift_plan import plan_and_verify
+    from cell.cell_sim import simulate_cell_lift, verified_plan
     from planning.materials import material
 
     m = material(material_number)
-    trajectory, gripper = METHODS[method]
     key = (repr(scenario), material_number, method)
     if key not in _PLANS:
-        planned = plan_and_verify(scenario=dataclasses.replace(scenario, gripper=gripper.upper()),
-                                  material=m, method=trajectory)
-        if not planned.passed or planned.plan is None:
-            raise PlanningError(f"no verified plan for {trajectory}: "
-                                + "; ".join(planned.report.get("failures", [])), planned.report)
-        _PLANS[key] = (planned.plan, planned.path)
+        _PLANS[key] = verified_plan(scenario=scenario, material=m, method=method)
     result = simulate_cell_lift(scenario=perturbed(scenario, seed), material=m, method=method,
                                 pressure_kpa=pressure_kpa, seed=seed, num_links=num_links,
                                 plan=_PLANS[key], stop_when_dropped=True)
@@ -291,9 +282,6 @@ class _Trials:
             self.log.append((pressure, self.base_seed + i, held, time.perf_counter() - t0))
             self.lost_in.append(lost_in)
         return self.cache[key]
-
-    def all_succeed(self, pressure: float, confirm: int) -> bool:
-        return all(self(pressure, i) for i in range(confirm + 1))
 
 
 def paper_protocol(trials: _Trials, p0: float, confirm: int) -> float:
