@@ -19,20 +19,13 @@ from cell.scenario import load_scenario
 
 
 def write_outputs(results, materials, out: Path, model: str, trials: int) -> None:
-    from cell.cli.pressure_cmd import bar_chart, study_table, trial_table
-    from cell.io import write_with
+    from cell.cli.pressure_cmd import write_study
     from cell.quasi_static import estimates
     from planning.materials import table1
 
     out.mkdir(parents=True, exist_ok=True)
-    table = study_table(results, estimates({n: table1()[n] for n in materials}))
-    write_with(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False,
-                                                            float_format="%.6g"))
-    write_with(out / "results_trials.csv", lambda tmp: trial_table(results).to_csv(
-        tmp, index=False, float_format="%.6g"))
-    fig = bar_chart(table, f"Minimum supply pressure (bisect, {trials} confirmations, {model}; "
-                    f"cf. paper Fig. 11)")
-    write_with(out / "results.png", lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    write_study(out / "results.csv", results, estimates({n: table1()[n] for n in materials}),
+                protocol="bisect", confirm=trials, model=model)
 
 
 def main() -> None:

@@ -111,6 +111,20 @@ def bar_chart(table, title: str):
     return fig
 
 
+def write_study(output: Path, results, estimates, *, protocol: str, confirm: int, model: str):
+    """Writes results.csv (``output``), results_trials.csv and results.png beside it, each
+    atomically; returns the table."""
+    table = study_table(results, estimates)
+    write_with(output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    trials = trial_table(results)
+    write_with(output.with_name(output.stem + "_trials.csv"),
+               lambda tmp: trials.to_csv(tmp, index=False, float_format="%.6g"))
+    fig = bar_chart(table, f"Minimum supply pressure ({protocol}, {confirm} confirmations, "
+                    f"{model}; cf. paper Fig. 11)")
+    write_with(output.with_suffix(".png"), lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    return table
+
+
 def run(args: argparse.Namespace) -> int:
     from cell.pressure_study import make_executor, run_study, shutdown_executor
     from cell.quasi_static import estimates as quasi_static
@@ -151,15 +165,8 @@ def run(args: argparse.Namespace) -> int:
         shutdown_executor(executor)
         if tty:
             print(file=sys.stderr)
-    table = study_table(results, estimates)
-    write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
-    fig = bar_chart(table, f"Minimum supply pressure ({args.protocol}, {args.trials} "
-                    f"confirmations, {args.model}; cf. paper Fig. 11)")
-    trials = trial_table(results)
-    trials_csv = args.output.with_name(args.output.stem + "_trials.csv")
-    write_with(trials_csv, lambda tmp: trials.to_csv(tmp, index=False, float_format="%.6g"))
-    png = args.output.with_suffix(".png")
-    write_with(png, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    table = write_study(args.output, results, estimates, protocol=args.protocol,
+                        confirm=args.trials, model=args.model)
     save_resolved(scenario, args.output)
     print(table.to_string(index=False))
     return EXIT_OK
