@@ -185,6 +185,7 @@ class PlanarCarrier:
         kp_lin_N_per_m, kd_lin_Ns_per_m: PD gains of the prismatic axes.
         kp_rot_Nm_per_rad, kd_rot_Nms_per_rad: PD gains of the revolute axis.
         payload_kg: mass beyond the carrier (Nano17 + gripper) for the gravity feed-forward.
+        instance_name: the model instance's name (unique per carrier in a plant).
     """
 
     kp_lin_N_per_m: float = 2.0e5
@@ -193,9 +194,10 @@ class PlanarCarrier:
     kd_rot_Nms_per_rad: float = 1.0
     link_mass_kg: float = 0.5
     payload_kg: float = 0.0
+    instance_name: str = "carrier"
 
     def add_to_plant(self, plant: MultibodyPlant, X_WS: RigidTransform) -> CarrierHandles:
-        inst = plant.AddModelInstance("carrier")
+        inst = plant.AddModelInstance(self.instance_name)
         m = self.link_mass_kg
         M = SpatialInertia.MakeFromCentralInertia(m, [0, 0, 0],
                                                   RotationalInertia(1e-3, 1e-3, 1e-3))
@@ -204,8 +206,7 @@ class PlanarCarrier:
         bx = plant.AddRigidBody("carrier_x", inst, M)
         bz = plant.AddRigidBody("carrier_z", inst, M)
         br = plant.AddRigidBody("carrier_r", inst, Mr)
-        S = plant.AddFrame(FixedOffsetFrame(
-            "carrier_S", plant.world_frame(), X_WS))
+        S = plant.AddFrame(FixedOffsetFrame("carrier_S", plant.world_frame(), X_WS, inst))
         jx = plant.AddJoint(PrismaticJoint("carrier_x", S, bx.body_frame(), [1, 0, 0]))
         jz = plant.AddJoint(PrismaticJoint("carrier_z", bx.body_frame(), bz.body_frame(),
                                            [0, 0, 1]))
@@ -340,6 +341,51 @@ def _placement_X_WS(placement: StripPlacement) -> RigidTransform:
     return RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)
 
 
+@dataclass(frozen=True)
+class LiftSetup:
+    """Handles of one lift set-up in a plant: table, strip, carrier, Nano17 and gripper."""
+
+    strip: Strip
+    carrier: CarrierHandles
+    nano17: ModelInstanceIndex
+    gripper: ModelInstanceIndex
+    gripper_body: RigidBody
+
+
+def add_lift_setup(plant: MultibodyPlant, scene_graph, parser: Parser, *, material: Material,
+                   X_WS: RigidTransform, z_covering_m: float, num_links: int,
+                   gripper_name: str, carrier: Carrier, strip_name: str = "strip",
+                   ) -> LiftSetup:
+    """Adds a table (covering top at ``z_covering_m``, centred under the strip), the strip at
+    X_WS, the carrier, the Nano17 on its flange and the gripper on the sensor, with the
+    material's friction on the covering, the gripper and the sensor (before Finalize).
+    Several set-ups can share a plant (``cell.lift_batch``) when the parser renames repeated
+    models and each strip and carrier has its own name."""
+    (table,) = parser.AddModelsFromUrl("package://dexlift/table/table.sdf")
+    p_W_mid = X_WS.multiply([0.5 * material.length_m, 0.0, 0.0])
+    X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], z_covering_m - TABLE_TOP_Z_M])
+    plant.WeldFrames(plant.world_frame(), plant.GetBodyByName("table", table).body_frame(),
+                     X_W_table)
+    strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
+                      name=strip_name)
+    table_body = plant.GetBodyByName("table", table)
+    set_friction(plant, scene_graph, table_body, strip.friction.mu_covering,
+                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    handles = carrier.add_to_plant(plant, X_WS)
+    (nano,) = parser.AddModelsFromUrl("package://dexlift/nano17/nano17.sdf")
+    plant.WeldFrames(handles.flange, plant.GetFrameByName("nano17_mount", nano))
+    (grip,) = parser.AddModelsFromUrl(f"package://dexlift/gripper/{gripper_name}.sdf")
+    plant.WeldFrames(plant.GetFrameByName("nano17_tool_face", nano),
+                     plant.GetFrameByName("gripper_mount", grip))
+    gripper_body = plant.GetBodyByName("gripper_body", grip)
+    set_friction(plant, scene_graph, gripper_body, strip.friction.mu_gripper,
+                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    for name in ("nano17_mount", "nano17_tool"):
+        set_friction(plant, scene_graph, plant.GetBodyByName(name, nano),
+                     strip.friction.mu_gripper, point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    return LiftSetup(strip, handles, nano, grip, gripper_body)
+
+
 def simulate_lift(
     *,
     material: Material,
@@ -420,26 +466,11 @@ def simulate_lift(
                              use_sampled_output_ports=True), builder)
     parser = Parser(plant)
     parser.package_map().AddPackageXml(str(PACKAGE_XML))
-    (table,) = parser.AddModelsFromUrl("package://dexlift/table/table.sdf")
-    p_W_mid = X_WS.multiply([0.5 * material.length_m, 0.0, 0.0])
-    X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], placement.z_m - TABLE_TOP_Z_M])
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table", table), X_W_table)
-    strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links)
-    table_body = plant.GetBodyByName("table", table)
-    set_friction(plant, scene_graph, table_body, strip.friction.mu_covering,
-                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
-    handles = carrier.add_to_plant(plant, X_WS)
-    (nano,) = parser.AddModelsFromUrl("package://dexlift/nano17/nano17.sdf")
-    plant.WeldFrames(handles.flange, plant.GetFrameByName("nano17_mount", nano))
-    (grip,) = parser.AddModelsFromUrl(f"package://dexlift/gripper/{gripper_name}.sdf")
-    plant.WeldFrames(plant.GetFrameByName("nano17_tool_face", nano),
-                     plant.GetFrameByName("gripper_mount", grip))
-    gripper_body = plant.GetBodyByName("gripper_body", grip)
-    set_friction(plant, scene_graph, gripper_body, strip.friction.mu_gripper,
-                 point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
-    for name in ("nano17_mount", "nano17_tool"):
-        set_friction(plant, scene_graph, plant.GetBodyByName(name, nano),
-                     strip.friction.mu_gripper, point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+    setup = add_lift_setup(plant, scene_graph, parser, material=material, X_WS=X_WS,
+                           z_covering_m=placement.z_m, num_links=num_links,
+                           gripper_name=gripper_name, carrier=carrier)
+    strip, handles, nano, grip, gripper_body = (setup.strip, setup.carrier, setup.nano17,
+                                                setup.gripper, setup.gripper_body)
     plant.Finalize()
 
     tcp_frame = plant.GetFrameByName(f"tcp_{path.tcp}", grip)
@@ -492,7 +523,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
         release=None if release_tau_s is None else (
             schedule.t_lift_end_s + RELEASE_DELAY_S, float(release_tau_s)))
     builder.AddSystem(air)
-    builder.Connect(plant.get_state_output_port(strip.model_instance), air.strip_state)
+    builder.Connect(plant.get_state_output_port(), air.plant_state)
     builder.Connect(scene_graph.get_query_output_port(), air.geometry_query)
     if (AIR_FORCE_OUTPUT if air_output is None else air_output) == "spatial":
         builder.Connect(air.forces, plant.get_applied_spatial_force_input_port())

@@ -66,6 +66,7 @@ scale`` (see there for the resolution and the strip discretisation it used). Eve
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import NamedTuple, cast
 
@@ -203,22 +204,29 @@ def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
 
 
 class PneumaticGripper(LeafSystem):
-    """Air forces of the gripper on the strip (and the suction's reaction on the gripper).
+    """Air forces of K grippers on K strips (and the suction's reaction on each gripper).
+
+    One system serves a batch of K identical set-ups in one plant (the same material, link
+    count, pressure and timing; each strip with its own gripper and vibration seed;
+    ``cell.lift_batch``): every law is evaluated for all K strips with one set of array
+    operations per step, so the per-step cost of the Python system is shared. K = 1 is the
+    ordinary single lift (``cell.lift_sim``). The strips do not interact through the air: each
+    gripper acts on its own strip only.
 
     Input ports:
-        strip_state: the strip model instance's state (plant.get_state_output_port(instance)).
-        body_poses (without ``plant``): plant.get_body_poses_output_port() (only the gripper
-            body is read).
-        geometry_query (with ``plant``): the plant's SceneGraph's get_query_output_port() (the
-            gripper's pose is read from the frame poses of the plant's current state).
+        plant_state: the plant's state (plant.get_state_output_port()); the strips' positions
+            are read from it.
+        geometry_query: the plant's SceneGraph's get_query_output_port() (the grippers' poses
+            are read from the frame poses of the plant's current state: the plant's own
+            kinematics, which its contact queries evaluate anyway).
     Output ports (connect EITHER the first two OR ``forces``, never both):
-        generalized_forces: the air forces on the strip's links as generalized forces, J^T F
-            (the plant's num_velocities(), zero outside the strip's velocities; to the plant's
-            applied generalized force input). Needs ``plant``.
-        gripper_force: list holding the suction's reaction on the gripper body (empty while
-            there is none; to the plant's applied spatial force input).
+        generalized_forces: the air forces on the strips' links as generalized forces, J^T F
+            (the plant's num_velocities(), zero outside the strips' velocities; to the plant's
+            applied generalized force input).
+        gripper_force: list holding the suction's reaction on each gripper body that has one
+            (to the plant's applied spatial force input).
         forces: the same forces as a list of ExternallyAppliedSpatialForce, one per loaded link
-            plus the gripper's reaction (the reference form; slower, it builds one Python
+            plus the grippers' reactions (the reference form; slower, it builds one Python
             object per link and step).
 
     The air is on for t >= ``t_air_on_s`` (with the valve ramp), at gauge ``pressure_kpa``.
@@ -233,46 +241,64 @@ class PneumaticGripper(LeafSystem):
     """
 
     def __init__(
-        self, *, strip: Strip, gripper_body: RigidBody, X_GTc: RigidTransform,
-        pressure_kpa: float, porous: bool, redirect: bool, t_air_on_s: float, duration_s: float,
-        seed: int, constants: PneumaticConstants | None = None,
-        plant: MultibodyPlant | None = None, update_period_s: float | None = None,
-        release: tuple[float, float] | None = None,
+        self, *, strip: Strip | Sequence[Strip], gripper_body: RigidBody | Sequence[RigidBody],
+        X_GTc: RigidTransform, pressure_kpa: float, porous: bool, redirect: bool,
+        t_air_on_s: float, duration_s: float, seed: int | Sequence[int],
+        plant: MultibodyPlant, constants: PneumaticConstants | None = None,
+        update_period_s: float | None = None, release: tuple[float, float] | None = None,
     ) -> None:
         """
         Args:
-            strip: the strip's handles.
-            gripper_body: the gripper's body.
+            strip: the strip's handles, or the K strips' (same material and link lengths).
+            gripper_body: the gripper's body, or the K grippers' (strip k's gripper k).
             X_GTc: pose of the classic TCP (face centre; z out of the face, x towards A) in the
-                gripper body frame.
+                gripper body frame (the same for every gripper).
             pressure_kpa: gauge supply pressure P (kPa).
             porous: the material's porous flag (law 4).
             redirect: True for G2 (law 5's redirected fraction).
             t_air_on_s: when the valve opens (s).
             duration_s: length of the random vibration sequence (s); beyond it, it repeats.
-            seed: vibration sequence seed.
+            seed: vibration sequence seed, or the K strips' seeds (strip k's sequence is the
+                one a single lift with seed k draws).
+            plant: the (finalised) plant.
             constants: the law's constants (default ``PneumaticConstants()``).
-            plant: the (finalised) plant; required for ``generalized_forces``.
             update_period_s: see the class docstring (None: every evaluation).
             release: (t_start_s, tau_s): from t_start_s on, the supply pressure decays as
                 exp(-(t - t_start_s) / tau_s) (a slow release at a constant relative rate, to
                 find the least holding pressure; ``cell.pressure_study``). None: it stays at P.
         """
         super().__init__()
+        strips = [strip] if isinstance(strip, Strip) else list(strip)
+        bodies = [gripper_body] if isinstance(gripper_body, RigidBody) else list(gripper_body)
+        seeds = [int(seed)] if isinstance(seed, (int, np.integer)) else [int(x) for x in seed]
+        if not strips or not (len(strips) == len(bodies) == len(seeds)):
+            raise ValueError("strip, gripper_body and seed must give the same number (>= 1)")
+        s0 = strips[0]
+        for st in strips[1:]:
+            if not np.array_equal(st.lengths_m, s0.lengths_m) or st.thickness_m != s0.thickness_m:
+                raise ValueError("the strips of a batch must have the same links and thickness")
+        K, N = len(strips), s0.num_links
+        self._K = K
         c = constants or PneumaticConstants()
         self._c = c
-        self._strip = strip
-        self._gripper_ordinal = int(gripper_body.index())
+        self._strip = s0
         self._templates = []
-        for body, ell in zip(strip.bodies, strip.lengths_m, strict=True):
+        for st in strips:
+            for body, ell in zip(st.bodies, st.lengths_m, strict=True):
+                ef = ExternallyAppliedSpatialForce()
+                ef.body_index = body.index()
+                ef.p_BoBq_B = np.array([0.5 * ell, 0.0, 0.0])  # type: ignore[assignment]
+                self._templates.append(ef)
+        self._gripper_templates = []
+        for body in bodies:
             ef = ExternallyAppliedSpatialForce()
             ef.body_index = body.index()
-            ef.p_BoBq_B = np.array([0.5 * ell, 0.0, 0.0])  # type: ignore[assignment]
-            self._templates.append(ef)
-        self._gripper_template = ExternallyAppliedSpatialForce()
-        self._gripper_template.body_index = gripper_body.index()
-        self._gripper_template.p_BoBq_B = np.zeros(3)  # type: ignore[assignment]
-        self._R_WS = strip.X_WS.rotation().matrix()
+            ef.p_BoBq_B = np.zeros(3)  # type: ignore[assignment]
+            self._gripper_templates.append(ef)
+        self._R_WS = s0.X_WS.rotation().matrix()
+        for st in strips[1:]:
+            if not np.allclose(st.X_WS.rotation().matrix(), self._R_WS, atol=1e-12):
+                raise ValueError("the strips of a batch must lie with the same orientation")
         self._ex = self._R_WS[:, 0].copy()
         self._ez = self._R_WS[:, 2].copy()
         self._P = float(pressure_kpa)
@@ -280,19 +306,22 @@ class PneumaticGripper(LeafSystem):
         self._t_on = float(t_air_on_s)
         self._is_porous = bool(porous)
         self._jet_scale = (1.0 - c.g2_redirected_fraction) if redirect else 1.0
-        self._s_tab, self._G_tab = face_weight_table(c, strip.width_m)
+        self._s_tab, self._G_tab = face_weight_table(c, s0.width_m)
         Q = supply_flow_m3_per_s(pressure_kpa, c)
         V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
         self._J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * c.face_radius_m)
         n_vib = int(np.ceil(duration_s * c.vibration_rate_hz)) + 1
-        self._xi = np.random.default_rng(seed).standard_normal((n_vib, strip.num_links))
+        # (n_vib, K, N): strip k's draws are those of a single lift with its seed
+        self._xi = np.stack([np.random.default_rng(sd).standard_normal((n_vib, N))
+                             for sd in seeds], axis=1)
         # Per-step constants; the suction law's (F_pl, g_c^2) are memoised per pressure
         # (``_suction_law``: suction_force_N's arithmetic, hoisted out of the step).
-        self._ell = np.asarray(strip.lengths_m, dtype=np.float64)
-        self._half_t = 0.5 * strip.thickness_m
+        self._ell = np.asarray(s0.lengths_m, dtype=np.float64)
+        self._ell_K = np.broadcast_to(self._ell, (K, N))
+        self._half_t = 0.5 * s0.thickness_m
         self._half_ell = 0.5 * self._ell
-        self._n_links = strip.num_links
-        self._thickness = strip.thickness_m
+        self._n_links = N
+        self._thickness = s0.thickness_m
         self._Rf = c.face_radius_m
         self._standoff = c.grid_standoff_m
         self._exit_gap = c.exit_gap_m
@@ -301,63 +330,66 @@ class PneumaticGripper(LeafSystem):
         self._i_turbulence = 1j * c.turbulence_intensity
         # law 5's drag at full pressure = drag_factor * overlap / (b (R + d))
         self._drag_factor = (self._jet_scale * self._J0 * c.face_radius_m * 0.5
-                             * c.drag_coefficient * strip.width_m)
+                             * c.drag_coefficient * s0.width_m)
         R_GTc = X_GTc.rotation().matrix()
         self._R_GTc_xz = np.ascontiguousarray(R_GTc[:, [0, 2]])
         self._p_GTc = X_GTc.translation().copy()
-        X_SW = strip.X_WS.inverse()
-        self._R_SW = X_SW.rotation().matrix()
-        self._p_SW = X_SW.translation().copy()
-        self._zero_nodes = np.zeros(strip.num_links + 1, dtype=np.complex128)
+        self._R_SW = self._R_WS.T.copy()
+        self._p_SW = np.array([st.X_WS.inverse().translation() for st in strips])  # (K, 3)
+        self._zero_nodes = np.zeros((K, N + 1), dtype=np.complex128)
+        self._M_WG = np.zeros((K, 3, 4))
+        # [R_WG | p_WG] @ B_G = [x_T, z_T, p_Tc, p_G] in W (the classic TCP's axes and origin)
+        self._B_G = np.zeros((4, 4))
+        self._B_G[:3, :2] = self._R_GTc_xz
+        self._B_G[:3, 2] = self._p_GTc
+        self._B_G[3, 2:] = 1.0
+        self._p_SW_xz = self._p_SW[:, 0] + 1j * self._p_SW[:, 2]
         self._law_P = float("nan")
         self._law = (0.0, 1.0)
-        nq = strip.planar_joint.num_positions() + strip.num_actuators
+        nq = s0.planar_joint.num_positions() + s0.num_actuators
         self._nq = nq
-        self.strip_state = self.DeclareVectorInputPort("strip_state", 2 * nq)
-        self._gripper_frame_id: FrameId | None = None
-        if plant is None:
-            self.body_poses = self.DeclareAbstractInputPort(
-                "body_poses", AbstractValue.Make([RigidTransform()]))
-        else:
-            # The gripper's pose as SceneGraph has it for the plant's current state (the plant's
-            # own kinematics, which its contact queries evaluate anyway): the plant's body-poses
-            # port would convert every body's pose to Python at every step, and forward
-            # kinematics in a private plant context would recompute every body's pose.
-            self._gripper_frame_id = plant.GetBodyFrameIdOrThrow(gripper_body.index())
-            self.geometry_query = self.DeclareAbstractInputPort(
-                "geometry_query", AbstractValue.Make(QueryObject()))
+        self._nq_plant = plant.num_positions()
+        self._q_index = np.array([np.asarray(plant.GetPositionsFromArray(
+            st.model_instance, np.arange(self._nq_plant, dtype=np.float64))).astype(int)
+            for st in strips])  # (K, nq)
+        self._nv = plant.num_velocities()
+        self._v_index = np.array([np.asarray(plant.GetVelocitiesFromArray(
+            st.model_instance, np.arange(self._nv, dtype=np.float64))).astype(int)
+            for st in strips])  # (K, nq)
+        if self._q_index.shape != (K, nq) or self._v_index.shape != (K, nq):
+            raise ValueError("the strip's velocities do not match its positions")
+        self._gen_buffer = np.zeros(self._nv)
+        self.plant_state = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states())
+        self._gripper_frame_ids: list[FrameId] = [
+            plant.GetBodyFrameIdOrThrow(b.index()) for b in bodies]
+        self.geometry_query = self.DeclareAbstractInputPort(
+            "geometry_query", AbstractValue.Make(QueryObject()))
         self._cache = self.DeclareCacheEntry(
             "air forces", ValueProducer(allocate=lambda: AbstractValue.Make(_NO_FORCES),
                                         calc=self._calc_cache))
         self.forces = self.DeclareAbstractOutputPort(
             "forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces)
-        self._v_index = None
-        self._nv = 0
         self._R_WS6 = np.kron(np.eye(2), self._R_WS)  # [tau; f] from S to W
-        if plant is not None:
-            self._nv = plant.num_velocities()
-            self._v_index = np.asarray(plant.GetVelocitiesFromArray(
-                strip.model_instance, np.arange(self._nv, dtype=np.float64))).astype(int)
-            if len(self._v_index) != nq:
-                raise ValueError("the strip's velocities do not match its positions")
-            self._gen_buffer = np.zeros(self._nv)
         self._period = update_period_s if update_period_s and update_period_s > 0 else None
-        if self._period is not None:
-            self._held_gen = self.DeclareDiscreteState(max(self._nv, 1))
-            self._held_grip = self.DeclareDiscreteState(6)
-            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update_held)
         self.generalized_forces: OutputPort
-        if self._v_index is not None:
-            if self._period is not None:
-                self.generalized_forces = self.DeclareStateOutputPort(
-                    "generalized_forces", self._held_gen)
-            else:
-                self.generalized_forces = self.DeclareVectorOutputPort(
-                    "generalized_forces", self._nv, self._calc_generalized)
+        if self._period is not None:
+            self._held_gen = self.DeclareDiscreteState(self._nv)
+            self._held_grip = self.DeclareDiscreteState(6 * K)
+            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update_held)
+            self.generalized_forces = self.DeclareStateOutputPort(
+                "generalized_forces", self._held_gen)
+        else:
+            self.generalized_forces = self.DeclareVectorOutputPort(
+                "generalized_forces", self._nv, self._calc_generalized)
         self.gripper_force = self.DeclareAbstractOutputPort(
             "gripper_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_gripper_force)
+
+    @property
+    def num_strips(self) -> int:
+        return self._K
 
     def pressure_at(self, t: float) -> float:
         """Supply pressure (kPa, gauge) at time t (law 7, and the optional release)."""
@@ -369,23 +401,17 @@ class PneumaticGripper(LeafSystem):
         return P
 
     def _kinematics(self, q: FloatArray) -> tuple[NDArray[np.complex128], ...]:
-        """Planar kinematics in S's x-z plane as complex numbers x + i z: the links' unit
-        tangents e = exp(i phi), the nodes (N + 1) and the link centres (N)."""
-        # q[2] is the root link's angle, q[3:] the joints'. np.add.accumulate is np.cumsum
-        # without its Python wrapper (a few us a call on these small arrays).
-        e = np.exp(1j * np.add.accumulate(q[2:]))
+        """Planar kinematics in S's x-z plane as complex numbers x + i z, from the strips'
+        positions q (K, nq): the links' unit tangents e = exp(i phi) (K, N), the nodes
+        (K, N + 1) and the link centres (K, N)."""
+        # q[:, 2] is the root link's angle, q[:, 3:] the joints'. np.add.accumulate is
+        # np.cumsum without its Python wrapper (a few us a call on these small arrays).
+        e = np.exp(1j * np.add.accumulate(q[:, 2:], axis=1))
         d = self._ell * e
         nodes = self._zero_nodes.copy()
-        np.add.accumulate(d, out=nodes[1:])
-        nodes += complex(q[0], q[1] + self._half_t)
-        return e, nodes, nodes[1:] - 0.5 * d
-
-    def _tcp_S(self, R_SG: FloatArray, p_SG: FloatArray) -> tuple[FloatArray, complex]:
-        """The classic TCP's axes x_T, z_T (out of the face) as the columns of a (3, 2) array and
-        its origin p_STc in S's x-z plane as complex x + i z (m), from the gripper's pose in
-        S."""
-        p_x, _, p_z = (R_SG @ self._p_GTc + p_SG).tolist()
-        return R_SG @ self._R_GTc_xz, complex(p_x, p_z)
+        np.add.accumulate(d, axis=1, out=nodes[:, 1:])
+        nodes += (q[:, 0] + 1j * (q[:, 1] + self._half_t))[:, None]
+        return e, nodes, nodes[:, 1:] - 0.5 * d
 
     def _suction_law(self, P: float) -> tuple[float, float]:
         """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised; the
@@ -401,171 +427,184 @@ class PneumaticGripper(LeafSystem):
         return self._law
 
     def _link_forces(self, e: NDArray[np.complex128], centres: NDArray[np.complex128],
-                     u: FloatArray, p_STc: complex, t: float,
-                     ) -> tuple[NDArray[np.intp], list[complex], NDArray[np.complex128] | None]:
-        """The suction and the jet + vibration on the links each reaches, complex x + i z in S
-        (laws 2-7).
+                     x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
+                     p_STc: NDArray[np.complex128], t: float,
+                     ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
+        """The suction, and the jet + vibration, on every link of the K strips, complex x + i z
+        in S (laws 2-7); None while the air is off.
 
-        ``u`` and ``p_STc``: the classic TCP's axes x_T, z_T (out of the face; the columns of
-        u, in S) and origin (complex x + i z in S's x-z plane). The hot path: every array
-        operation here runs once per plant step, so the suction is computed on the few links it
-        reaches (inside the footprint), the jet (which most links outside it can reach) on all
-        links with no candidate selection, and the per-step constants are hoisted into
+        ``x_T``, ``z_T`` (K,): each gripper's classic TCP axes x_T and z_T (out of the face) in
+        S's x-z plane; ``p_STc`` (K,): its origin. The hot path: every array operation here
+        runs once per plant step for the whole batch; the per-step constants are hoisted into
         ``__init__``.
 
         Returns:
-            (links ii, the suction on them, the jet + vibration on every link (zero inside the
-            footprint; None: no jet)).
+            (the suction (K, N), zero outside the footprints; the jet + vibration (K, N), zero
+            inside them).
         """
         P = self.pressure_at(t)
         if P <= 0.0:
-            return _NO_LINKS, [], None
-        # (s, z) = rel . (x_T, z_T): both rows at once (u[0], u[2]: the axes' x_S and z_S)
-        rel = centres - p_STc
-        s, z = rel.real * u[0][:, None] + rel.imag * u[2][:, None]
-        (x_x, z_x), _, (x_z, z_z) = u.tolist()
-        x_T, z_T = complex(x_x, x_z), complex(z_x, z_z)
+            return None
+        # (s, z): the link centres along x_T and z_T
+        rel = centres - p_STc[:, None]
+        s = rel.real * x_T.real[:, None] + rel.imag * x_T.imag[:, None]
+        z = rel.real * z_T.real[:, None] + rel.imag * z_T.imag[:, None]
         abs_s = np.abs(s)
         Rf = self._Rf
-        ii = ((abs_s < Rf) & (z > -self._thickness)).nonzero()[0]
-        suction = []
+        suction = np.zeros(s.shape, dtype=np.complex128)
+        kk, ii = ((abs_s < Rf) & (z > -self._thickness)).nonzero()
         if ii.size:
-            # the few links under the face one by one (cheaper than a dozen array operations):
             # F(g) G(s) l_p along -z_T, g = max(z - t/2, 0) + standoff, l_p = |e . x_T| ell
             F_pl, gc2 = self._suction_law(P)
-            half_t, standoff = self._half_t, self._standoff
-            for G_i, z_i, e_i, ell_i in zip(
-                    np.interp(s[ii], self._s_tab, self._G_tab).tolist(), z[ii].tolist(),
-                    e[ii].tolist(), self._ell[ii].tolist(), strict=True):
-                g = max(z_i - half_t, 0.0) + standoff
-                proj = abs(e_i.real * x_T.real + e_i.imag * x_T.imag)
-                suction.append(-((F_pl * proj * ell_i) * G_i / (1.0 + g * g / gc2)) * z_T)
-        jet = None
-        if self._jet_scale > 0.0:
-            # on every link (most can reach the band): the band at d = |s| - R past the rim
-            # spans z_T in [-spread d, h_e + spread d] (width b, centred h_e / 2) and a link
-            # covers z +- half of z_T; links inside the footprint (d < 0) get none.
-            d = abs_s - Rf
-            half = self._half_ell * np.abs((e * z_T.conjugate()).real)
-            spread_d = self._spread * d
-            top = self._exit_gap + spread_d
-            # min(z + half, top) - max(z - half, -spread d)
-            overlap = np.maximum(np.minimum(z + half, top) + np.minimum(half - z, spread_d), 0.0)
-            ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 below P (valve opening, release)
-            C = self._drag_factor * ramp * ramp
-            # drag = C overlap / (b (R + d)), R + d = |s|, b = top + spread d
-            drag_C = np.divide(overlap, (top + spread_d) * abs_s, out=np.zeros(self._n_links),
-                               where=d >= 0.0)
-            k = int(t * self._vib_rate) % self._xi.shape[0]
-            # along the jet (+-x_T) and, the vibration, normal to the link (i e = (-sin, cos))
-            jet = drag_C * (np.sign(s) * (C * x_T) + (C * self._i_turbulence) * self._xi[k] * e)
-        return ii, suction, jet
+            G = np.interp(s[kk, ii], self._s_tab, self._G_tab)
+            if ii.size <= _SCALAR_SUCTION_MAX:
+                # a few links (a single lift): one by one, cheaper than a dozen array
+                # operations; the same arithmetic in the same order as the branch below
+                half_t, standoff = self._half_t, self._standoff
+                for k, i, G_i, z_i, e_i, ell_i in zip(
+                        kk.tolist(), ii.tolist(), G.tolist(), z[kk, ii].tolist(),
+                        e[kk, ii].tolist(), self._ell[ii].tolist(), strict=True):
+                    g_i = max(z_i - half_t, 0.0) + standoff
+                    xT_k = x_T[k]
+                    proj_i = abs(e_i.real * xT_k.real + e_i.imag * xT_k.imag)
+                    suction[k, i] = -((F_pl * proj_i * ell_i) * G_i
+                                      / (1.0 + g_i * g_i / gc2)) * z_T[k]
+            else:
+                g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
+                e_i, xT_i = e[kk, ii], x_T[kk]
+                proj = np.abs(e_i.real * xT_i.real + e_i.imag * xT_i.imag)
+                suction[kk, ii] = -((F_pl * proj * self._ell[ii]) * G
+                                    / (1.0 + g * g / gc2)) * z_T[kk]
+        if self._jet_scale <= 0.0:
+            return suction, np.zeros(s.shape, dtype=np.complex128)
+        # on every link (most can reach the band): the band at d = |s| - R past the rim spans
+        # z_T in [-spread d, h_e + spread d] (width b, centred h_e / 2) and a link covers
+        # z +- half of z_T; links inside the footprint (d < 0) get none.
+        d = abs_s - Rf
+        half = self._half_ell * np.abs((e * z_T.conjugate()[:, None]).real)
+        spread_d = self._spread * d
+        top = self._exit_gap + spread_d
+        # min(z + half, top) - max(z - half, -spread d)
+        overlap = np.maximum(np.minimum(z + half, top) + np.minimum(half - z, spread_d), 0.0)
+        ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 below P (valve opening, release)
+        C = self._drag_factor * ramp * ramp
+        # drag = C overlap / (b (R + d)), R + d = |s|, b = top + spread d
+        drag_C = np.divide(overlap, (top + spread_d) * abs_s, out=np.zeros(s.shape),
+                           where=d >= 0.0)
+        k = int(t * self._vib_rate) % self._xi.shape[0]
+        # along the jet (+-x_T) and, the vibration, normal to the link (i e = (-sin, cos))
+        jet = drag_C * (np.sign(s) * (C * x_T[:, None])
+                        + (C * self._i_turbulence) * self._xi[k] * e)
+        return suction, jet
 
     def _calc_cache(self, context: Context, value: AbstractValue) -> None:
         """Everything the outputs need, once per context change: the link forces (S x-z), the
-        strip's generalized forces and the suction's reaction on the gripper (W)."""
+        strips' generalized forces and the suction's reactions on the grippers (W)."""
         t = context.get_time()
         if t < self._t_on:
             value.set_value(_NO_FORCES)
             return
-        q = cast(FloatArray, self.strip_state.Eval(context))[: self._nq]
-        M = self._gripper_pose(context).GetAsMatrix34()  # X_WG
-        R_SG = self._R_SW @ M[:, :3]
-        p_SG = self._R_SW @ M[:, 3] + self._p_SW
-        u, p_STc = self._tcp_S(R_SG, p_SG)
-        e, nodes, centres = self._kinematics(q)
-        ii, suction, jet = self._link_forces(e, centres, u, p_STc, t)
-        f = np.zeros(self._n_links, dtype=np.complex128) if jet is None else jet
-        f[ii] = suction  # the jet is zero there
-        # J^T F of the planar chain: the root's (x_S, z_S) take the sum of the forces, the root
-        # angle and joint j (about -y_S at node j, positive lifting) the moment of the forces
-        # on links j ... N-1 about node j, sum Im(conj(c - n_j) f) = (c_x - n_x) f_z - ...
-        F = np.add.accumulate(f[::-1])[::-1]
-        M_n = np.add.accumulate((centres.conjugate() * f).imag[::-1])[::-1]
-        gen = np.empty(self._nq)
-        gen[0] = F[0].real
-        gen[1] = F[0].imag
-        np.subtract(M_n, (nodes[:-1].conjugate() * F).imag, out=gen[2:])
-        reaction = None
-        f_suction = np.zeros(self._n_links, dtype=np.complex128)
-        f_suction[ii] = suction
-        F_G = -complex(f_suction.sum())
-        if F_G != 0.0:
-            # The reaction -suction at the link centres (y_S = 0), about the gripper's origin
-            # (at y_S = y_G), in S, then in W.
-            p_SG_x, y_SG, p_SG_z = p_SG.tolist()
-            m_y = -float((f_suction * (centres - complex(p_SG_x, p_SG_z)).conjugate()
-                          ).imag.sum())
-            ry = -y_SG
-            reaction = self._R_WS6 @ np.array([ry * F_G.imag, -m_y, -ry * F_G.real,
-                                               F_G.real, 0.0, F_G.imag])
-        value.set_value(_AirForces(f, gen, reaction))
-
-    def _gripper_pose(self, context: Context) -> RigidTransform:
-        if self._gripper_frame_id is None:
-            return cast(list, self.body_poses.Eval(context))[self._gripper_ordinal]
+        x = cast(FloatArray, self.plant_state.Eval(context))
+        q = x[self._q_index]  # (K, nq)
         query = cast(QueryObject, self.geometry_query.Eval(context))
-        return query.GetPoseInWorld(self._gripper_frame_id)
+        M = self._M_WG  # (K, 3, 4): each X_WG
+        for k, frame_id in enumerate(self._gripper_frame_ids):
+            M[k] = query.GetPoseInWorld(frame_id).GetAsMatrix34()
+        # columns in S (rotated, origin not yet added): x_T, z_T, p_Tc, p_G; then their x-z
+        # components as complex x + i z
+        C = self._R_SW @ (M @ self._B_G)
+        plane = C[:, 0, :] + 1j * C[:, 2, :]
+        x_T, z_T = plane[:, 0], plane[:, 1]
+        p_STc = plane[:, 2] + self._p_SW_xz
+        p_SG = plane[:, 3] + self._p_SW_xz
+        y_SG = C[:, 1, 3] + self._p_SW[:, 1]
+        e, nodes, centres = self._kinematics(q)
+        forces = self._link_forces(e, centres, x_T, z_T, p_STc, t)
+        if forces is None:
+            value.set_value(_NO_FORCES)
+            return
+        suction, jet = forces
+        f = suction + jet
+        # J^T F of each planar chain: the root's (x_S, z_S) take the sum of the forces, the
+        # root angle and joint j (about -y_S at node j, positive lifting) the moment of the
+        # forces on links j ... N-1 about node j, sum Im(conj(c - n_j) f).
+        F = np.add.accumulate(f[:, ::-1], axis=1)[:, ::-1]
+        M_n = np.add.accumulate((centres.conjugate() * f).imag[:, ::-1], axis=1)[:, ::-1]
+        gen = np.empty((self._K, self._nq))
+        gen[:, 0] = F[:, 0].real
+        gen[:, 1] = F[:, 0].imag
+        np.subtract(M_n, (nodes[:, :-1].conjugate() * F).imag, out=gen[:, 2:])
+        # The reaction -suction at the link centres (y_S = 0), about each gripper's origin (at
+        # y_S = y_G), in S, then in W: rows (K, 6) [tau; f], zero where there is no suction.
+        F_G = -suction.sum(axis=1)
+        reaction = None
+        if F_G.any():
+            m_y = (suction * (centres - p_SG[:, None]).conjugate()).imag.sum(axis=1)
+            ry = -y_SG
+            w_S = np.zeros((self._K, 6))
+            w_S[:, 0] = ry * F_G.imag
+            w_S[:, 1] = m_y
+            w_S[:, 2] = -ry * F_G.real
+            w_S[:, 3] = F_G.real
+            w_S[:, 5] = F_G.imag
+            reaction = w_S @ self._R_WS6.T
+        value.set_value(_AirForces(f, gen, reaction))
 
     def _calc_generalized(self, context: Context, output: BasicVector) -> None:
         air = cast(_AirForces, self._cache.Eval(context))
-        v = self._gen_buffer  # zero outside the strip's velocities; SetFromVector copies it
-        if air.gen is None:
-            v[self._v_index] = 0.0
-        else:
-            v[self._v_index] = air.gen
+        v = self._gen_buffer  # zero outside the strips' velocities; SetFromVector copies it
+        v[self._v_index] = 0.0 if air.gen is None else air.gen
         output.SetFromVector(v)
 
     def _update_held(self, context: Context, state: DiscreteValues) -> None:
         air = cast(_AirForces, self._cache.Eval(context))
         v = np.zeros(self._nv)
-        if air.gen is not None and self._v_index is not None:
+        if air.gen is not None:
             v[self._v_index] = air.gen
         state.get_mutable_vector(self._held_gen).SetFromVector(v)
         state.get_mutable_vector(self._held_grip).SetFromVector(
-            np.zeros(6) if air.reaction is None else air.reaction)
+            np.zeros(6 * self._K) if air.reaction is None else air.reaction.ravel())
+
+    def _reactions(self, context: Context) -> FloatArray | None:
+        if self._period is not None:
+            w = context.get_discrete_state(self._held_grip).value().reshape(self._K, 6)
+            return w if np.any(w) else None
+        return cast(_AirForces, self._cache.Eval(context)).reaction
+
+    def _gripper_forces(self, w: FloatArray | None) -> list:
+        forces: list = []
+        if w is None:
+            return forces
+        for k in np.flatnonzero(w.any(axis=1)).tolist():
+            ef = self._gripper_templates[k]
+            ef.F_Bq_W = SpatialForce(w[k, :3], w[k, 3:])
+            forces.append(ef)
+        return forces
 
     def _calc_gripper_force(self, context: Context, output: AbstractValue) -> None:
-        if self._period is not None:
-            w = context.get_discrete_state(self._held_grip).value()
-            if not np.any(w):
-                output.set_value([])
-                return
-        else:
-            air = cast(_AirForces, self._cache.Eval(context))
-            if air.reaction is None:
-                output.set_value([])
-                return
-            w = air.reaction
-        ef = self._gripper_template
-        ef.F_Bq_W = SpatialForce(w[:3], w[3:])
-        output.set_value([ef])
+        output.set_value(self._gripper_forces(self._reactions(context)))
 
     def _calc_forces(self, context: Context, output: AbstractValue) -> None:
         air = cast(_AirForces, self._cache.Eval(context))
         if air.total is None:
             output.set_value([])
             return
-        total = np.column_stack((air.total.real, air.total.imag))
+        flat = air.total.ravel()
+        total = np.column_stack((flat.real, flat.imag))
         active = np.flatnonzero(np.abs(total).sum(axis=1) > 0.0)
-        ex, ez = self._ex, self._ez
-        f_W = total[active, 0:1] * ex + total[active, 1:2] * ez
+        f_W = total[active, 0:1] * self._ex + total[active, 1:2] * self._ez
         forces = []
         for k, i in enumerate(active):
             ef = self._templates[i]
             ef.F_Bq_W = SpatialForce(_ZERO3, f_W[k])
             forces.append(ef)
-        if air.reaction is not None:
-            ef = self._gripper_template
-            ef.F_Bq_W = SpatialForce(air.reaction[:3], air.reaction[3:])
-            forces.append(ef)
-        output.set_value(forces)
+        output.set_value(forces + self._gripper_forces(air.reaction))
 
 
 class _AirForces(NamedTuple):
-    """The cached air forces: per link, complex x + i z in S (None: air off), the strip's
-    generalized forces (instance order) and the gripper's reaction wrench in W [tau; f] about
-    its origin (None: no suction)."""
+    """The cached air forces: per strip and link (K, N), complex x + i z in S (None: air off),
+    the strips' generalized forces (K, nq; instance order) and the grippers' reaction wrenches
+    in W [tau; f] about their origins (K, 6; None: no suction)."""
 
     total: NDArray[np.complex128] | None
     gen: FloatArray | None
@@ -573,7 +612,8 @@ class _AirForces(NamedTuple):
 
 
 _NO_FORCES = _AirForces(None, None, None)
-_NO_LINKS = np.zeros(0, dtype=np.intp)
+_SCALAR_SUCTION_MAX = 12
+"""Up to this many links under the faces, the suction is evaluated link by link."""
 
 
 _ZERO3 = np.zeros(3)

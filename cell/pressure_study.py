@@ -65,6 +65,10 @@ RELEASE_TAU_S = 4.0
 """Time constant of the simulated static hold's pressure release (s): the pressure falls by
 ~5 % in the 0.2 s a strip takes to come off, so P0 is found to about one 5 kPa step."""
 RELEASE_FLOOR_KPA = 1.0
+STUDY_SAMPLE_RATE_HZ = 50.0
+"""The rate (Hz) at which the study's runs sample the state to judge "held" (a trial reads no
+wrench; the plant's step is the scenario's either way). The batched trials
+(``cell.lift_batch``) sample at the same rate, so both judge by the same samples."""
 """The release ends when the pressure reaches this (kPa): a strip held below it gets P0 = 5."""
 
 
@@ -116,7 +120,7 @@ def quasi_static_hold(scenario: Scenario, material_number: int, method: str,
 def _planar_kwargs(scenario: Scenario, num_links: int) -> dict:
     sim = scenario.simulation
     return dict(num_links=num_links, time_step_s=sim.time_step_s, grasp_s=sim.grasp_s,
-                sample_rate_hz=sim.sensor_rate_hz, placement=scenario.strip_placement())
+                sample_rate_hz=STUDY_SAMPLE_RATE_HZ, placement=scenario.strip_placement())
 
 
 def _nominal_path(scenario: Scenario, material_number: int, method: str, dx_m: float = 0.0):
@@ -214,6 +218,25 @@ def planar_trial(scenario: Scenario, material_number: int, method: str, pressure
 _PLANS: dict = {}
 
 
+def planar_trials(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
+                  seeds: list[int], num_links: int) -> list[tuple[bool, str]]:
+    """Trials ``seeds`` at one pressure on planar carriers, simulated side by side in one plant
+    (``cell.lift_batch``): ``outcome`` per seed, as ``planar_trial`` would give it (to the
+    contact solver's tolerance)."""
+    from cell.lift_batch import simulate_lift_batch
+    from planning.materials import material
+
+    paths = [_nominal_path(scenario, material_number, method, placement_noise(s)[0])
+             for s in seeds]
+    kw = _planar_kwargs(scenario, num_links)
+    out = simulate_lift_batch(material=material(material_number), method=method,
+                              pressure_kpa=pressure_kpa, seeds=seeds, paths=paths,
+                              num_links=num_links, placement=kw["placement"],
+                              hold_s=scenario.simulation.hold_s, grasp_s=kw["grasp_s"],
+                              time_step_s=kw["time_step_s"], sample_rate_hz=kw["sample_rate_hz"])
+    return [(o.held, o.lost_in) for o in out]
+
+
 def cell_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
                seed: int, num_links: int) -> tuple[bool, str]:
     """One simulated lift in the cell, the robot following its plan for the nominal placement
@@ -244,22 +267,26 @@ def quasi_static_trial(scenario: Scenario, material_number: int, method: str,
 Trial = Callable[[Scenario, int, str, float, int, int], "bool | tuple[bool, str]"]
 """A trial: held (or (held, stage lost in)) from (scenario, material, method, kPa, seed, links)."""
 StaticHold = Callable[[Scenario, int, str, int], tuple[float, int]]
-MODELS: dict[str, tuple[Trial, StaticHold]] = {
-    "planar": (planar_trial, simulated_static_hold),
-    "cell": (cell_trial, simulated_static_hold),
-    "quasi-static": (quasi_static_trial, quasi_static_hold),
+Trials = Callable[[Scenario, int, str, float, list[int], int], list[tuple[bool, str]]]
+"""Several trials at one pressure at once: (held, stage lost in) per seed."""
+MODELS: dict[str, tuple[Trial, StaticHold, Trials | None]] = {
+    "planar": (planar_trial, simulated_static_hold, planar_trials),
+    "cell": (cell_trial, simulated_static_hold, None),
+    "quasi-static": (quasi_static_trial, quasi_static_hold, None),
 }
-"""Trial model -> (trial, P0 finder)."""
+"""Trial model -> (trial, P0 finder, batched trials or None: one trial after another)."""
 
 
 class _Trials:
     """Runs and remembers trials (pressure, seed) -> held."""
 
-    def __init__(self, scenario, material_number, method, num_links, base_seed, trial):
+    def __init__(self, scenario, material_number, method, num_links, base_seed, trial,
+                 batch=None):
         self.args = (scenario, material_number, method)
         self.num_links = num_links
         self.base_seed = base_seed
         self.trial = trial
+        self.batch = batch
         self.log: list[tuple[float, int, bool, float]] = []
         self.lost_in: list[str] = []
         self.cache: dict[tuple[float, int], bool] = {}
@@ -283,6 +310,28 @@ class _Trials:
             self.lost_in.append(lost_in)
         return self.cache[key]
 
+    def many(self, pressure: float, indices: list[int]) -> list[bool]:
+        """Trials ``indices`` at one pressure: in one batch if the model has one (each logged
+        with an equal share of the batch's wall time), else one after another."""
+        todo = [i for i in indices if (pressure, i) not in self.cache]
+        if len(todo) > 1 and self.batch is not None:
+            from cell.lift_sim import SimulationDivergedError
+
+            t0 = time.perf_counter()
+            seeds = [self.base_seed + i for i in todo]
+            try:
+                outs = self.batch(*self.args, pressure, seeds, self.num_links)
+            except SimulationDivergedError as err:
+                raise SimulationDivergedError(
+                    f"trials of material {self.args[1]}, method {self.args[2]} at {pressure:g} "
+                    f"kPa (seeds {seeds[0]}-{seeds[-1]}) diverged: {err}") from None
+            share = (time.perf_counter() - t0) / len(todo)
+            for i, seed, (held, lost_in) in zip(todo, seeds, outs, strict=True):
+                self.cache[(pressure, i)] = bool(held)
+                self.log.append((pressure, seed, bool(held), share))
+                self.lost_in.append(lost_in)
+        return [self(pressure, i) for i in indices]
+
 
 def paper_protocol(trials: _Trials, p0: float, confirm: int) -> float:
     p = p0 + STEP_KPA
@@ -298,13 +347,21 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
     grid above P0) in fewer runs, assuming each trial's success is monotone in P.
 
     Under that assumption every trial i has a threshold P_i (the least grid pressure at which it
-    succeeds) and the criterion's answer is max_i P_i. So: k0, the least k >= 1 at which trial 0
-    succeeds at P0 + 5 k, is bracketed by doubling and bisected (one run per probe); then each
-    confirmation trial runs once at the current answer, and a failing one is raised 5 kPa at a
-    time until it succeeds, the earlier trials (which succeeded at a lower pressure) being
-    known to succeed there too. About 2 log2(k0) + ``confirm`` runs, plus one per 5 kPa step a
-    confirmation forces, against the paper protocol's k0 + ``confirm`` and 1 + ``confirm`` more
-    per step. Only the ``paper`` protocol runs every trial at the final pressure.
+    succeeds) and the criterion's answer is max_i P_i. So:
+
+    1. k0, the least k >= 1 at which trial 0 succeeds at P0 + 5 k, is bracketed by probes at
+       k = 1, 3, 6, 10, 15, ... (growing steps: a failing trial, lost in the grasp, costs about
+       a tenth of a succeeding one, so the search approaches from below rather than doubling
+       far above k0) and bisected (one run per probe);
+    2. the ``confirm`` confirmation trials run together at the current answer
+       (``_Trials.many``: one batch where the trial model has one); each that failed then runs
+       again, one after another, at the current answer raised 5 kPa at a time until it
+       succeeds; trials that succeeded at a lower pressure are known to succeed at the answer
+       and are not rerun.
+
+    About 2 sqrt(2 k0) + ``confirm`` runs, plus one per failing confirmation and step, against
+    the paper protocol's k0 + ``confirm`` and 1 + ``confirm`` more per step. Only the
+    ``paper`` protocol runs every trial at the final pressure.
     """
 
     def ok(k: int, i: int) -> bool:
@@ -313,11 +370,12 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
     k_max = math.floor((MAX_PRESSURE_KPA - p0) / STEP_KPA + 1e-9)
     if k_max < 1:
         return math.inf
-    lo, hi = 0, 1
+    lo, hi, step = 0, 1, 1
     while not ok(hi, 0):
         if hi == k_max:
             return math.inf
-        lo, hi = hi, min(2 * hi, k_max)
+        step += 1
+        lo, hi = hi, min(hi + step, k_max)
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if ok(mid, 0):
@@ -325,7 +383,9 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
         else:
             lo = mid
     k = hi
-    for i in range(1, confirm + 1):
+    pending = list(range(1, confirm + 1))
+    held = trials.many(p0 + STEP_KPA * k, pending)
+    for i in [i for i, h in zip(pending, held, strict=True) if not h]:
         while not ok(k, i):
             k += 1
             if k > k_max:
@@ -335,13 +395,14 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
 
 def search_task(scenario: Scenario, material_number: int, method: str, protocol: str,
                 confirm: int, num_links: int, base_seed: int, trial: Trial = planar_trial,
-                static_hold: StaticHold = simulated_static_hold) -> SearchResult:
+                static_hold: StaticHold = simulated_static_hold,
+                batch: Trials | None = None) -> SearchResult:
     """One material and method's search (a picklable task for any executor)."""
     if protocol not in ("paper", "bisect"):
         raise InputError("--protocol", "paper or bisect", protocol)
     t0 = time.perf_counter()
     p0, p0_runs = static_hold(scenario, material_number, method, num_links)
-    trials = _Trials(scenario, material_number, method, num_links, base_seed, trial)
+    trials = _Trials(scenario, material_number, method, num_links, base_seed, trial, batch)
     run = paper_protocol if protocol == "paper" else bisect_protocol
     p_min = run(trials, p0, confirm)
     return SearchResult(material=material_number, method=method, protocol=protocol,
@@ -364,10 +425,10 @@ def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], p
 
     if model not in MODELS:
         raise InputError("--model", "one of " + ", ".join(MODELS), model)
-    trial, static_hold = MODELS[model]
+    trial, static_hold, batch = MODELS[model]
     order = [(n, m) for n in materials for m in methods]
     jobs = {executor.submit(search_task, scenario, n, m, protocol, confirm, num_links,
-                            base_seed, trial, static_hold): (n, m) for n, m in order}
+                            base_seed, trial, static_hold, batch): (n, m) for n, m in order}
     done: dict[tuple[int, str], SearchResult] = {}
     for k, job in enumerate(as_completed(jobs), 1):
         result = job.result()

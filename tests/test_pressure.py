@@ -46,8 +46,10 @@ def test_protocols_agree_with_the_oracle(number, method):
     # The paper protocol: one run per failing 5 kPa step, then 11 at the answer.
     k = round((paper.p_min_kpa - paper.p0_kpa) / STEP_KPA)
     assert paper.runs == (k - 1) + 11
-    # Bisection: about 2 log2(k) probes of trial 0, then the 10 confirmations.
-    assert bisect.runs <= 2 * math.ceil(math.log2(k)) + 1 + 10
+    # Trial 0: g growing probes (k = 1, 3, 6, ...: g (g + 1) / 2 >= k), bisection of the last
+    # gap (< g wide), then the 10 confirmations.
+    g = math.ceil((math.sqrt(8 * k + 1) - 1) / 2)
+    assert bisect.runs <= g + max(math.ceil(math.log2(g)), 0) + 10
     assert all(held for p, _, held, _ in paper.trials if p == paper.p_min_kpa)
 
 
@@ -254,3 +256,29 @@ def test_bisect_reaches_the_top_of_the_range():
         assert r.p_min_kpa == 590.0, protocol
         top = search_task(scenario, 2, "D", protocol, 2, 20, 0, trial, hold_at(600.0))
         assert top.p_min_kpa == math.inf and top.runs == 0, protocol
+
+
+def test_batched_trials_match_single_runs():
+    """Two trials side by side in one plant (cell.lift_batch) against the same trials run
+    alone (cell.lift_sim): the same outcomes, and the free end's path agrees to 0.1 mm over the
+    whole lift (SAP solves the batch as one problem: agreement to its tolerance, not bits)."""
+    from cell.lift_batch import simulate_lift_batch
+    from cell.lift_sim import simulate_lift
+    from cell.pressure_study import STUDY_SAMPLE_RATE_HZ, _nominal_path, placement_noise
+
+    scenario = load_scenario()
+    m = material(2)
+    seeds = [3, 4]
+    paths = [_nominal_path(scenario, 2, "D", placement_noise(s)[0]) for s in seeds]
+    common = dict(material=m, method="D", pressure_kpa=105.0, num_links=12,
+                  placement=scenario.strip_placement(), hold_s=0.5, grasp_s=0.8,
+                  sample_rate_hz=STUDY_SAMPLE_RATE_HZ)
+    batch = simulate_lift_batch(seeds=seeds, paths=paths, **common)
+    for seed, path, b in zip(seeds, paths, batch, strict=True):
+        single = simulate_lift(seed=seed, path=path, **common)
+        assert b.held == single.summary["held"] is True
+        x = single.samples["free_end_x_m"].to_numpy()
+        t = single.samples["t_s"].to_numpy()
+        assert len(t) == len(b.t_s) and np.allclose(t, b.t_s)
+        assert np.max(np.abs(x - b.free_end_x_m)) < 1e-4
+        assert np.ptp(x) > 5e-3  # the free end did slide: the comparison has something to see
