@@ -407,6 +407,7 @@ def simulate_lift(
     compensate_payload: bool = False,
     sensor_spec: Nano17Spec | None = None,
     release_tau_s: float | None = None,
+    release_delay_s: float = RELEASE_DELAY_S,
 ) -> LiftResult:
     """Simulates grasp, lift and hold; returns the Nano17 samples and a summary.
 
@@ -436,6 +437,7 @@ def simulate_lift(
         release_tau_s: if given, the supply pressure decays with this time constant (s) from
             ``RELEASE_DELAY_S`` into the hold on (``cell.pneumatic``, ``release``): the column
             ``supply_kpa`` then shows at which pressure the hold is lost (``held``).
+        release_delay_s: with ``release_tau_s``, how long into the hold the release begins (s).
 
     Returns:
         ``LiftResult``; ``samples`` columns: t_s, stage, Fx_N, Fy_N, Fz_N, Tx_Nm, Ty_Nm,
@@ -491,7 +493,7 @@ def simulate_lift(
         feedforward=carrier.feedforward(plant, handles), constants=constants,
         sample_rate_hz=sample_rate_hz, stop_when_dropped=stop_when_dropped,
         compensate_payload=compensate_payload, sensor_spec=sensor_spec,
-        release_tau_s=release_tau_s,
+        release_tau_s=release_tau_s, release_delay_s=release_delay_s,
         meta={"material": material.label, "method": method, "pressure_kpa": pressure_kpa,
               "seed": seed, "num_links": num_links, "time_step_s": time_step_s,
               "suction_scale": constants.suction_scale, "tcp": path.tcp,
@@ -503,7 +505,8 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
                   gripper_name, gripper_body, nano, tcp_frame, X_GTc, schedule, q_des,
                   carrier_instance, feedforward, constants, sample_rate_hz, stop_when_dropped,
                   compensate_payload, sensor_spec, meta, ctx0, air_output=None,
-                  air_update_period_s=_DEFAULT, release_tau_s=None) -> LiftResult:
+                  air_update_period_s=_DEFAULT, release_tau_s=None,
+                  release_delay_s=RELEASE_DELAY_S) -> LiftResult:
     """Connects the carrier's desired state, the air forces, the Nano17 and the logs; runs."""
     src = builder.AddSystem(TrajectorySource(q_des, output_derivative_order=1))
     builder.Connect(src.get_output_port(), plant.get_desired_state_input_port(
@@ -521,7 +524,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
         update_period_s=AIR_UPDATE_PERIOD_S if air_update_period_s is _DEFAULT
         else air_update_period_s,
         release=None if release_tau_s is None else (
-            schedule.t_lift_end_s + RELEASE_DELAY_S, float(release_tau_s)))
+            schedule.t_lift_end_s + release_delay_s, float(release_tau_s)))
     builder.AddSystem(air)
     builder.Connect(plant.get_state_output_port(), air.plant_state)
     builder.Connect(scene_graph.get_query_output_port(), air.geometry_query)

@@ -165,10 +165,56 @@ def simulated_static_hold(scenario: Scenario, material_number: int, method: str,
         if not lifted.any() or not held[lifted].all():
             p_lift *= 2.0  # not lifted at this pressure: the release says nothing yet
             continue
-        lost = (t >= t_release) & ~held
-        p_lost = float(df["supply_kpa"].to_numpy()[np.argmax(lost)]) if lost.any() else 0.0
-        return STEP_KPA * (math.floor(p_lost / STEP_KPA) + 1), runs
+        return _p0_from_release(df, t_release), runs
     return MAX_PRESSURE_KPA, runs
+
+
+def _p0_from_release(samples, t_release_s: float) -> float:
+    """P0 from a released hold's samples: the least 5 kPa grid pressure above the supply
+    pressure at the first sample after ``t_release_s`` at which the strip is not held (5 kPa
+    if it was held down to the release's floor)."""
+    t = samples["t_s"].to_numpy()
+    lost = (t >= t_release_s) & ~samples["held"].to_numpy()
+    p_lost = float(samples["supply_kpa"].to_numpy()[np.argmax(lost)]) if lost.any() else 0.0
+    return STEP_KPA * (math.floor(p_lost / STEP_KPA) + 1)
+
+
+def planar_trial_p0(scenario: Scenario, material_number: int, method: str,
+                    pressure_kpa: float, seed: int, num_links: int,
+                    ) -> tuple[bool, str, float | None]:
+    """``planar_trial``, and, if it succeeds, P0 measured on the same run: after the trial's
+    hold, the supply pressure decays as exp(-t / ``RELEASE_TAU_S``) and P0 is found as in
+    ``simulated_static_hold`` (the strip has hung at the end pose for the whole hold). The
+    trial's outcome is judged at the end of its hold, before the release, so it is the one
+    ``planar_trial`` gives. Returns (held, stage lost in, P0 or None if not held)."""
+    from cell.lift_sim import _summary, simulate_lift
+    from planning.materials import material
+
+    dx, _, _ = placement_noise(seed)
+    hold_s = scenario.simulation.hold_s
+    release_s = RELEASE_TAU_S * math.log(max(pressure_kpa, RELEASE_FLOOR_KPA) / RELEASE_FLOOR_KPA)
+    r = simulate_lift(material=material(material_number), method=method,
+                      pressure_kpa=pressure_kpa, seed=seed,
+                      path=_nominal_path(scenario, material_number, method, dx),
+                      hold_s=hold_s + release_s, release_tau_s=RELEASE_TAU_S,
+                      release_delay_s=hold_s, stop_when_dropped=True,
+                      **_planar_kwargs(scenario, num_links))
+    t_release = r.schedule.t_lift_end_s + hold_s
+    df = r.samples
+    trial_part = df[df["t_s"].to_numpy() <= t_release + 1e-9]
+    summary = _summary(trial_part, r.schedule)
+    held = bool(summary["held"])
+    if not held:
+        return False, outcome(_Judged(summary, r.schedule))[1] or "hold", None
+    return True, "", _p0_from_release(df, t_release)
+
+
+@dataclass
+class _Judged:
+    """A summary and schedule, for ``outcome``."""
+
+    summary: dict
+    schedule: object
 
 
 def placement_noise(seed: int) -> tuple[float, float, float]:
@@ -269,24 +315,30 @@ Trial = Callable[[Scenario, int, str, float, int, int], "bool | tuple[bool, str]
 StaticHold = Callable[[Scenario, int, str, int], tuple[float, int]]
 Trials = Callable[[Scenario, int, str, float, list[int], int], list[tuple[bool, str]]]
 """Several trials at one pressure at once: (held, stage lost in) per seed."""
-MODELS: dict[str, tuple[Trial, StaticHold, Trials | None]] = {
-    "planar": (planar_trial, simulated_static_hold, planar_trials),
-    "cell": (cell_trial, simulated_static_hold, None),
-    "quasi-static": (quasi_static_trial, quasi_static_hold, None),
+TrialP0 = Callable[[Scenario, int, str, float, int, int], tuple[bool, str, "float | None"]]
+"""A trial that also measures P0 on its run if it succeeds: (held, stage lost in, P0)."""
+MODELS: dict[str, tuple[Trial, StaticHold, Trials | None, TrialP0 | None]] = {
+    "planar": (planar_trial, simulated_static_hold, planar_trials, planar_trial_p0),
+    "cell": (cell_trial, simulated_static_hold, None, None),
+    "quasi-static": (quasi_static_trial, quasi_static_hold, None, None),
 }
-"""Trial model -> (trial, P0 finder, batched trials or None: one trial after another)."""
+"""Trial model -> (trial, P0 finder, batched trials or None: one trial after another, the
+trial that measures P0 on its own run or None: ``bisect`` then runs the P0 finder first)."""
 
 
 class _Trials:
     """Runs and remembers trials (pressure, seed) -> held."""
 
     def __init__(self, scenario, material_number, method, num_links, base_seed, trial,
-                 batch=None):
+                 batch=None, trial_p0=None):
         self.args = (scenario, material_number, method)
         self.num_links = num_links
         self.base_seed = base_seed
         self.trial = trial
         self.batch = batch
+        self.trial_p0 = trial_p0
+        self.p0: float | None = None
+        """With ``trial_p0``: P0 as measured on trial 0's first successful run."""
         self.log: list[tuple[float, int, bool, float]] = []
         self.lost_in: list[str] = []
         self.cache: dict[tuple[float, int], bool] = {}
@@ -298,8 +350,15 @@ class _Trials:
 
             t0 = time.perf_counter()
             seed = self.base_seed + i
+            measure_p0 = i == 0 and self.trial_p0 is not None and self.p0 is None
             try:
-                out = self.trial(*self.args, pressure, seed, self.num_links)
+                if measure_p0:
+                    held_p0, lost_p0, p0 = self.trial_p0(*self.args, pressure, seed,
+                                                         self.num_links)
+                    out = (held_p0, lost_p0)
+                    self.p0 = p0
+                else:
+                    out = self.trial(*self.args, pressure, seed, self.num_links)
             except SimulationDivergedError as err:
                 raise SimulationDivergedError(
                     f"trial of material {self.args[1]}, method {self.args[2]} at {pressure:g} kPa "
@@ -396,15 +455,31 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
 def search_task(scenario: Scenario, material_number: int, method: str, protocol: str,
                 confirm: int, num_links: int, base_seed: int, trial: Trial = planar_trial,
                 static_hold: StaticHold = simulated_static_hold,
-                batch: Trials | None = None) -> SearchResult:
-    """One material and method's search (a picklable task for any executor)."""
+                batch: Trials | None = None, trial_p0: TrialP0 | None = None) -> SearchResult:
+    """One material and method's search (a picklable task for any executor).
+
+    ``paper`` finds P0 first (``static_hold``). ``bisect`` does too unless ``trial_p0`` is
+    given: then trial 0 is searched on the whole 5 kPa grid (5, 10, ... kPa; P0 is a grid
+    pressure, so the grid above P0 is part of it), its first successful run also measures P0
+    (``planar_trial_p0``: the release after the hold), and the answer is the larger of the
+    search's and P0 + 5 kPa: under the monotonicity bisect assumes, every trial that succeeds
+    at a lower pressure succeeds at P0 + 5, so this is the criterion's answer on the grid
+    above P0. It saves the separate static-hold run (a whole lift) per search.
+    """
     if protocol not in ("paper", "bisect"):
         raise InputError("--protocol", "paper or bisect", protocol)
     t0 = time.perf_counter()
-    p0, p0_runs = static_hold(scenario, material_number, method, num_links)
-    trials = _Trials(scenario, material_number, method, num_links, base_seed, trial, batch)
-    run = paper_protocol if protocol == "paper" else bisect_protocol
-    p_min = run(trials, p0, confirm)
+    if protocol == "bisect" and trial_p0 is not None:
+        trials = _Trials(scenario, material_number, method, num_links, base_seed, trial, batch,
+                         trial_p0)
+        p_star = bisect_protocol(trials, 0.0, confirm)
+        p0, p0_runs = (math.nan if trials.p0 is None else trials.p0), 0
+        p_min = p_star if math.isnan(p0) else max(p_star, p0 + STEP_KPA)
+    else:
+        p0, p0_runs = static_hold(scenario, material_number, method, num_links)
+        trials = _Trials(scenario, material_number, method, num_links, base_seed, trial, batch)
+        run = paper_protocol if protocol == "paper" else bisect_protocol
+        p_min = run(trials, p0, confirm)
     return SearchResult(material=material_number, method=method, protocol=protocol,
                         p_min_kpa=p_min, runs=len(trials.log) + p0_runs, p0_kpa=p0,
                         wall_s=time.perf_counter() - t0, trials=trials.log, p0_runs=p0_runs,
@@ -425,10 +500,11 @@ def run_study(*, scenario: Scenario, materials: list[int], methods: list[str], p
 
     if model not in MODELS:
         raise InputError("--model", "one of " + ", ".join(MODELS), model)
-    trial, static_hold, batch = MODELS[model]
+    trial, static_hold, batch, trial_p0 = MODELS[model]
     order = [(n, m) for n in materials for m in methods]
     jobs = {executor.submit(search_task, scenario, n, m, protocol, confirm, num_links,
-                            base_seed, trial, static_hold, batch): (n, m) for n, m in order}
+                            base_seed, trial, static_hold, batch, trial_p0): (n, m)
+            for n, m in order}
     done: dict[tuple[int, str], SearchResult] = {}
     for k, job in enumerate(as_completed(jobs), 1):
         result = job.result()
