@@ -147,7 +147,8 @@ def simulate_lift_batch(
         setups.append(add_lift_setup(
             plant, scene_graph, parser, material=material, X_WS=X_WS,
             z_covering_m=placement.z_m, num_links=num_links, gripper_name=gripper_name,
-            carrier=PlanarCarrier(instance_name=f"carrier_{k}"), strip_name=f"strip_{k}"))
+            carrier=PlanarCarrier(instance_name=f"carrier_{k}"), strip_name=f"strip_{k}",
+            visuals=False))
     plant.Finalize()
 
     ctx0 = plant.CreateDefaultContext()

@@ -34,8 +34,10 @@ spline through the timed waypoints (no velocity jumps, so no inertial spikes in 
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal, Protocol
 
 import numpy as np
@@ -341,6 +343,9 @@ def _placement_X_WS(placement: StripPlacement) -> RigidTransform:
     return RigidTransform(RotationMatrix(placement.R_WS), placement.p_WS)
 
 
+_VISUAL_ELEMENT = re.compile(r"<visual\b.*?</visual>", re.DOTALL)
+
+
 @dataclass(frozen=True)
 class LiftSetup:
     """Handles of one lift set-up in a plant: table, strip, carrier, Nano17 and gripper."""
@@ -355,26 +360,39 @@ class LiftSetup:
 def add_lift_setup(plant: MultibodyPlant, scene_graph, parser: Parser, *, material: Material,
                    X_WS: RigidTransform, z_covering_m: float, num_links: int,
                    gripper_name: str, carrier: Carrier, strip_name: str = "strip",
-                   ) -> LiftSetup:
+                   visuals: bool = True) -> LiftSetup:
     """Adds a table (covering top at ``z_covering_m``, centred under the strip), the strip at
     X_WS, the carrier, the Nano17 on its flange and the gripper on the sensor, with the
     material's friction on the covering, the gripper and the sensor (before Finalize).
     Several set-ups can share a plant (``cell.lift_batch``) when the parser renames repeated
-    models and each strip and carrier has its own name."""
-    (table,) = parser.AddModelsFromUrl("package://dexlift/table/table.sdf")
+    models and each strip and carrier has its own name. ``visuals=False`` leaves out every
+    visual geometry (the models' <visual> elements, the strip's boxes): SceneGraph updates
+    every geometry's pose at every step, and a plant nobody looks at needs none."""
+
+    def add(url: str) -> ModelInstanceIndex:
+        if visuals:
+            (instance,) = parser.AddModelsFromUrl(url)
+        else:
+            path = Path(parser.package_map().GetPath("dexlift")) / url.removeprefix(
+                "package://dexlift/")
+            text = _VISUAL_ELEMENT.sub("", path.read_text())
+            (instance,) = parser.AddModelsFromString(text, "sdf")
+        return instance
+
+    table = add("package://dexlift/table/table.sdf")
     p_W_mid = X_WS.multiply([0.5 * material.length_m, 0.0, 0.0])
     X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], z_covering_m - TABLE_TOP_Z_M])
     plant.WeldFrames(plant.world_frame(), plant.GetBodyByName("table", table).body_frame(),
                      X_W_table)
     strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
-                      name=strip_name)
+                      name=strip_name, visual=visuals)
     table_body = plant.GetBodyByName("table", table)
     set_friction(plant, scene_graph, table_body, strip.friction.mu_covering,
                  point_stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
     handles = carrier.add_to_plant(plant, X_WS)
-    (nano,) = parser.AddModelsFromUrl("package://dexlift/nano17/nano17.sdf")
+    nano = add("package://dexlift/nano17/nano17.sdf")
     plant.WeldFrames(handles.flange, plant.GetFrameByName("nano17_mount", nano))
-    (grip,) = parser.AddModelsFromUrl(f"package://dexlift/gripper/{gripper_name}.sdf")
+    grip = add(f"package://dexlift/gripper/{gripper_name}.sdf")
     plant.WeldFrames(plant.GetFrameByName("nano17_tool_face", nano),
                      plant.GetFrameByName("gripper_mount", grip))
     gripper_body = plant.GetBodyByName("gripper_body", grip)
@@ -408,6 +426,7 @@ def simulate_lift(
     sensor_spec: Nano17Spec | None = None,
     release_tau_s: float | None = None,
     release_delay_s: float = RELEASE_DELAY_S,
+    visuals: bool = True,
 ) -> LiftResult:
     """Simulates grasp, lift and hold; returns the Nano17 samples and a summary.
 
@@ -438,6 +457,8 @@ def simulate_lift(
             ``RELEASE_DELAY_S`` into the hold on (``cell.pneumatic``, ``release``): the column
             ``supply_kpa`` then shows at which pressure the hold is lost (``held``).
         release_delay_s: with ``release_tau_s``, how long into the hold the release begins (s).
+        visuals: False builds the plant without visual geometry (faster; for runs that are
+            not shown or replayed: ``add_lift_setup``).
 
     Returns:
         ``LiftResult``; ``samples`` columns: t_s, stage, Fx_N, Fy_N, Fz_N, Tx_Nm, Ty_Nm,
@@ -470,7 +491,7 @@ def simulate_lift(
     parser.package_map().AddPackageXml(str(PACKAGE_XML))
     setup = add_lift_setup(plant, scene_graph, parser, material=material, X_WS=X_WS,
                            z_covering_m=placement.z_m, num_links=num_links,
-                           gripper_name=gripper_name, carrier=carrier)
+                           gripper_name=gripper_name, carrier=carrier, visuals=visuals)
     strip, handles, nano, grip, gripper_body = (setup.strip, setup.carrier, setup.nano17,
                                                 setup.gripper, setup.gripper_body)
     plant.Finalize()

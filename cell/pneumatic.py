@@ -344,6 +344,7 @@ class PneumaticGripper(LeafSystem):
         self._B_G[:3, 2] = self._p_GTc
         self._B_G[3, 2:] = 1.0
         self._p_SW_xz = self._p_SW[:, 0] + 1j * self._p_SW[:, 2]
+        self._w_S = self._R_SW[0] + 1j * self._R_SW[2]  # a W vector -> its x + i z in S
         self._law_P = float("nan")
         self._law = (0.0, 1.0)
         nq = s0.planar_joint.num_positions() + s0.num_actuators
@@ -446,9 +447,11 @@ class PneumaticGripper(LeafSystem):
         if P <= 0.0:
             return None
         # (s, z): the link centres along x_T and z_T
+        # Re(a conj(b)) = a . b for complex x + i z
         rel = centres - p_STc[:, None]
-        s = rel.real * x_T.real[:, None] + rel.imag * x_T.imag[:, None]
-        z = rel.real * z_T.real[:, None] + rel.imag * z_T.imag[:, None]
+        zTc = z_T.conjugate()[:, None]
+        s = (rel * x_T.conjugate()[:, None]).real
+        z = (rel * zTc).real
         abs_s = np.abs(s)
         Rf = self._Rf
         suction = np.zeros(s.shape, dtype=np.complex128)
@@ -481,7 +484,7 @@ class PneumaticGripper(LeafSystem):
         # z_T in [-spread d, h_e + spread d] (width b, centred h_e / 2) and a link covers
         # z +- half of z_T; links inside the footprint (d < 0) get none.
         d = abs_s - Rf
-        half = self._half_ell * np.abs((e * z_T.conjugate()[:, None]).real)
+        half = self._half_ell * np.abs((e * zTc).real)
         spread_d = self._spread * d
         top = self._exit_gap + spread_d
         # min(z + half, top) - max(z - half, -spread d)
@@ -510,14 +513,14 @@ class PneumaticGripper(LeafSystem):
         M = self._M_WG  # (K, 3, 4): each X_WG
         for k, frame_id in enumerate(self._gripper_frame_ids):
             M[k] = query.GetPoseInWorld(frame_id).GetAsMatrix34()
-        # columns in S (rotated, origin not yet added): x_T, z_T, p_Tc, p_G; then their x-z
+        # in W: x_T, z_T, p_Tc, p_G (columns); then in S (origin not yet added), the x-z
         # components as complex x + i z
-        C = self._R_SW @ (M @ self._B_G)
-        plane = C[:, 0, :] + 1j * C[:, 2, :]
+        A = M @ self._B_G
+        plane = self._w_S @ A  # (K, 4): x + i z in S
         x_T, z_T = plane[:, 0], plane[:, 1]
         p_STc = plane[:, 2] + self._p_SW_xz
         p_SG = plane[:, 3] + self._p_SW_xz
-        y_SG = C[:, 1, 3] + self._p_SW[:, 1]
+        y_SG = A[:, :, 3] @ self._R_SW[1] + self._p_SW[:, 1]
         e, nodes, centres = self._kinematics(q)
         forces = self._link_forces(e, centres, x_T, z_T, p_STc, t)
         if forces is None:

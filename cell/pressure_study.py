@@ -120,7 +120,8 @@ def quasi_static_hold(scenario: Scenario, material_number: int, method: str,
 def _planar_kwargs(scenario: Scenario, num_links: int) -> dict:
     sim = scenario.simulation
     return dict(num_links=num_links, time_step_s=sim.time_step_s, grasp_s=sim.grasp_s,
-                sample_rate_hz=STUDY_SAMPLE_RATE_HZ, placement=scenario.strip_placement())
+                sample_rate_hz=STUDY_SAMPLE_RATE_HZ, placement=scenario.strip_placement(),
+                visuals=False)
 
 
 def _nominal_path(scenario: Scenario, material_number: int, method: str, dx_m: float = 0.0):
@@ -435,6 +436,11 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
             return math.inf
         step += 1
         lo, hi = hi, min(hi + step, k_max)
+    if trials.p0 is not None and trials.p0 > p0:
+        # P0 measured on trial 0's run (``search_task``): the answer lies above it, and trial
+        # 0 succeeds there if it succeeded at a lower pressure
+        lo = max(lo, math.floor((trials.p0 - p0) / STEP_KPA + 1e-9))
+        hi = max(hi, min(lo + 1, k_max))
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if ok(mid, 0):

@@ -249,6 +249,7 @@ def add_strip(
     fine_link_m: float = DEFAULT_FINE_LINK_M,
     bending_damping_s: float = DEFAULT_BENDING_DAMPING_S,
     name: str = "strip",
+    visual: bool = True,
 ) -> Strip:
     """Adds the strip, lying flat and straight along x_S on the covering (before Finalize).
 
@@ -260,6 +261,8 @@ def add_strip(
         fine_length_m, fine_link_m: the finer discretisation over the gripped end.
         bending_damping_s: joint damping as a multiple of the joint stiffness (s).
         name: the model instance's name.
+        visual: register a visual box per link (False for plants nobody looks at: every
+            geometry's pose is updated at every step).
 
     Returns:
         The strip's handles. Set its desired state to zeros and its friction partners with
@@ -287,10 +290,11 @@ def add_strip(
             gids.append(plant.RegisterCollisionGeometry(
                 body, RigidTransform([ell, 0.0, 0.0]), Sphere(0.5 * t), f"{name}_node_{i + 1:02d}",
                 sphere_props))
-        plant.RegisterVisualGeometry(
-            body, RigidTransform([0.5 * ell, 0.0, 0.0]),
-            Box(ell, w, t),
-            f"{name}_visual_{i:02d}", np.array([0.2, 0.3, 0.7, 1.0]))
+        if visual:
+            plant.RegisterVisualGeometry(
+                body, RigidTransform([0.5 * ell, 0.0, 0.0]),
+                Box(ell, w, t),
+                f"{name}_visual_{i:02d}", np.array([0.2, 0.3, 0.7, 1.0]))
 
     R_SF = RotationMatrix(RollPitchYaw(0.5 * np.pi, 0.0, 0.0))  # x_F = x_S, y_F = z_S
     X_WF = X_WS @ RigidTransform(R_SF, [0.0, 0.0, 0.5 * t])

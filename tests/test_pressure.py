@@ -282,3 +282,55 @@ def test_batched_trials_match_single_runs():
         assert len(t) == len(b.t_s) and np.allclose(t, b.t_s)
         assert np.max(np.abs(x - b.free_end_x_m)) < 1e-4
         assert np.ptp(x) > 5e-3  # the free end did slide: the comparison has something to see
+
+
+@pytest.mark.parametrize("p0", [40.0, 95.0])
+def test_bisect_with_p0_from_trial_zero_gives_the_paper_answer(p0):
+    """Monotone oracle trials (seed-dependent thresholds 52-80 kPa) whose trial 0 reports P0 on
+    its first success, as ``planar_trial_p0`` does: bisect (trial 0 on the whole grid, P0 from
+    that run) gives the paper protocol's answer (P0 found first, grid above P0), also when P0
+    + 5 is above every threshold."""
+    thresholds = {seed: 52.0 + 7.0 * ((seed * 37) % 11) / 10.0 * 4 for seed in range(11)}
+
+    def trial(scenario, number, method, pressure, seed, links):
+        return pressure >= thresholds[seed]
+
+    def trial_p0(scenario, number, method, pressure, seed, links):
+        held = trial(scenario, number, method, pressure, seed, links)
+        return held, "" if held else "grasp", p0 if held else None
+
+    def hold(scenario, number, method, links):
+        return p0, 0
+
+    scenario = load_scenario()
+    paper = search_task(scenario, 2, "D", "paper", 10, 20, 0, trial, hold)
+    bisect = search_task(scenario, 2, "D", "bisect", 10, 20, 0, trial, hold, None, trial_p0)
+    expected = p0 + STEP_KPA * max(1, math.ceil((max(thresholds.values()) - p0) / STEP_KPA))
+    assert paper.p_min_kpa == bisect.p_min_kpa == expected
+    assert bisect.p0_kpa == p0 and bisect.p0_runs == 0
+    if p0 < min(thresholds.values()):
+        # These 11 thresholds span 28 kPa, so most confirmations fail at trial 0's threshold,
+        # and each failing one runs once more than in a one-by-one confirmation: the runs are
+        # then about the paper's (the simulated study's confirmations rarely fail).
+        assert bisect.runs <= paper.runs + 1
+
+
+def test_trial_measuring_p0_judges_the_trial_as_the_plain_trial():
+    """``planar_trial_p0`` runs the trial and then releases the pressure: its outcome is the
+    plain trial's (judged at the end of the hold, before the release), and its P0 lies on the
+    grid, at most the trial's pressure, within one 5 kPa step of the separate static-hold
+    run's."""
+    import dataclasses
+
+    from cell.pressure_study import planar_trial, planar_trial_p0, simulated_static_hold
+
+    sc = load_scenario()
+    sc = dataclasses.replace(sc, simulation=dataclasses.replace(sc.simulation, hold_s=0.5))
+    held, lost_in, p0 = planar_trial_p0(sc, 2, "D", 110.0, 0, 12)
+    assert (held, lost_in) == planar_trial(sc, 2, "D", 110.0, 0, 12) == (True, "")
+    assert p0 is not None and p0 % STEP_KPA == 0 and STEP_KPA <= p0 <= 110.0
+    p0_separate, _ = simulated_static_hold(sc, 2, "D", 12)
+    print(f"material 2, D, 12 links: P0 {p0:g} kPa on the trial's run, {p0_separate:g} separate")
+    assert abs(p0 - p0_separate) <= STEP_KPA
+    # a trial that loses the strip in the grasp measures nothing
+    assert planar_trial_p0(sc, 2, "D", 20.0, 0, 12) == (False, "grasp", None)

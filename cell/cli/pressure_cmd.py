@@ -21,7 +21,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "pressure", help="minimum supply pressure per material and method (Fig. 11)",
         description="Finds the least supply pressure at which the method lifts the material in "
-                    "every trial (the paper's protocol, or the same criterion by bisection), "
+                    "every trial (the paper's protocol, or the same criterion in fewer runs: "
+                    "bisect), "
                     "with the quasi-static estimate beside it; writes results.csv and a "
                     "Fig. 11-style bar chart next to it.")
     p.add_argument("--material", default="all", help="1, 2, 3, 4 or all")
