@@ -447,7 +447,9 @@ def simulate_lift(
         time_step_s: the plant's step.
         contact_approximation: ``"lagged"`` or ``"similar"``.
         stop_when_dropped: end the run at the first check (every 0.25 s) after a drop
-            (for pressure searches).
+            (for pressure searches); ``summary["t_stopped_s"]`` is then that check's time
+            (None if the run went to the end). The drop itself can fall after the last
+            sample before that check.
         compensate_payload: subtract the change, since the tare, of the static reaction of
             the payload below the sensing weld (tool half + gripper, masses and centre of mass
             from the plant) as the gripper turns (``ft_sensor.payload_wrench``), applied to
@@ -578,6 +580,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
     _set_carrier_start(plant, pc, carrier_instance, q_des)
 
     held_once = False
+    t_stopped: float | None = None
     monitor = _make_monitor(plant, divergence_limits(plant, strip))
     simulator.set_monitor(monitor)
     simulator.Initialize()
@@ -590,6 +593,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
                 if _quick_held(plant, pc, strip, gripper_body, X_GTc, constants):
                     held_once = True
                 elif held_once or t > schedule.t_lift_start_s:
+                    t_stopped = t
                     break
         else:
             simulator.AdvanceTo(schedule.t_end_s)
@@ -612,6 +616,7 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
                        period, schedule, constants, payload, sensor_spec or Nano17Spec())
     samples["supply_kpa"] = [air.pressure_at(t) for t in samples["t_s"].to_numpy()]
     summary = _summary(samples, schedule)
+    summary["t_stopped_s"] = t_stopped
     lx = log_x.FindLog(root)
     keep = lx.sample_times() >= period - 1e-12
     positions = lx.data()[: plant.num_positions(), keep].T.copy()

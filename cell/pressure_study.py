@@ -23,7 +23,9 @@ P0, the least pressure that holds the strip statically at the end pose:
   pressure that lifts the strip (150 kPa, doubled until it does), then, ``RELEASE_DELAY_S``
   into the hold, the supply pressure decays as exp(-t / ``RELEASE_TAU_S``); P0 is the least
   pressure on the 5 kPa grid above the one at which the strip is lost (no longer held). One
-  to three runs per search, counted in ``runs``.
+  to three runs per search, counted in ``runs``. With ``bisect`` on the ``planar`` model P0 is
+  instead measured on trial 0's first successful run, released the same way after its hold
+  (``planar_trial_p0``; ``search_task``): no separate run.
 - quasi-static (``quasi_static_hold``, for ``quasi-static``): f N(P0) = the strip's weight,
   rounded down to 5 kPa.
 
@@ -33,9 +35,13 @@ Protocols (5 kPa resolution, the paper's Sec. II-B):
   (seeds 1-10); fix P if all succeed, else raise it by 5 and repeat.
 - ``bisect``: the same criterion (the first trial and the 10 more all succeed at P, on the same
   5 kPa grid above P0), assuming each trial's success is monotone in P (which the ``paper``
-  protocol does not): trial 0's threshold by doubling and bisection, then each confirmation
-  once at the current answer, a failing one raised 5 kPa at a time; trials that succeeded at a
-  lower pressure are not rerun (``bisect_protocol``).
+  protocol does not): trial 0's threshold by growing steps from below and bisection, then the
+  confirmations together at that pressure (one batch of simulations in one plant,
+  ``cell.lift_batch``, where the model has one: ``planar``), each failing one raised 5 kPa at
+  a time; trials that succeeded at a lower pressure are not rerun (``bisect_protocol``).
+
+All runs of the study judge "held" on the state sampled at ``STUDY_SAMPLE_RATE_HZ`` and build
+their plants without visual geometry (the same physics, less work per step).
 
 A search is one task (``search_task``), so searches run in parallel on any
 ``concurrent.futures``-style executor: local processes, or a Dask cluster's ``get_executor()``.
@@ -166,17 +172,26 @@ def simulated_static_hold(scenario: Scenario, material_number: int, method: str,
         if not lifted.any() or not held[lifted].all():
             p_lift *= 2.0  # not lifted at this pressure: the release says nothing yet
             continue
-        return _p0_from_release(df, t_release), runs
+        return _p0_from_release(r, t_release), runs
     return MAX_PRESSURE_KPA, runs
 
 
-def _p0_from_release(samples, t_release_s: float) -> float:
-    """P0 from a released hold's samples: the least 5 kPa grid pressure above the supply
-    pressure at the first sample after ``t_release_s`` at which the strip is not held (5 kPa
-    if it was held down to the release's floor)."""
+def _p0_from_release(result, t_release_s: float) -> float:
+    """P0 from a released hold (a ``LiftResult`` run with ``stop_when_dropped``): the least
+    5 kPa grid pressure above the supply pressure at the first sample after ``t_release_s`` at
+    which the strip is not held; if the run was stopped by a drop that fell after its last
+    sample (between it and the check that saw it), the pressure at the last sample; 5 kPa if
+    the strip was held down to the release's floor."""
+    samples = result.samples
     t = samples["t_s"].to_numpy()
+    supply = samples["supply_kpa"].to_numpy()
     lost = (t >= t_release_s) & ~samples["held"].to_numpy()
-    p_lost = float(samples["supply_kpa"].to_numpy()[np.argmax(lost)]) if lost.any() else 0.0
+    if lost.any():
+        p_lost = float(supply[np.argmax(lost)])
+    elif result.summary.get("t_stopped_s") is not None and t[-1] >= t_release_s:
+        p_lost = float(supply[-1])
+    else:
+        p_lost = 0.0
     return STEP_KPA * (math.floor(p_lost / STEP_KPA) + 1)
 
 
@@ -207,7 +222,7 @@ def planar_trial_p0(scenario: Scenario, material_number: int, method: str,
     held = bool(summary["held"])
     if not held:
         return False, outcome(_Judged(summary, r.schedule))[1] or "hold", None
-    return True, "", _p0_from_release(df, t_release)
+    return True, "", _p0_from_release(r, t_release)
 
 
 @dataclass
