@@ -617,6 +617,10 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
     samples["supply_kpa"] = [air.pressure_at(t) for t in samples["t_s"].to_numpy()]
     summary = _summary(samples, schedule)
     summary["t_stopped_s"] = t_stopped
+    if t_stopped is not None and summary["held"]:
+        # the check at t_stopped saw the strip lost after the last sample (the samples lag the
+        # check by up to 1.5 periods): not held
+        summary.update(held=False, dropped=True, t_drop_s=summary["t_drop_s"] or t_stopped)
     lx = log_x.FindLog(root)
     keep = lx.sample_times() >= period - 1e-12
     positions = lx.data()[: plant.num_positions(), keep].T.copy()

@@ -259,7 +259,7 @@ class PneumaticGripper(LeafSystem):
             t_air_on_s: when the valve opens (s).
             duration_s: length of the random vibration sequence (s); beyond it, it repeats.
             seed: vibration sequence seed, or the K strips' seeds (strip k's sequence is the
-                one a single lift with seed k draws).
+                one a single lift with seed ``seed[k]`` draws).
             plant: the (finalised) plant.
             constants: the law's constants (default ``PneumaticConstants()``).
             update_period_s: see the class docstring (None: every evaluation).
@@ -317,7 +317,6 @@ class PneumaticGripper(LeafSystem):
         # Per-step constants; the suction law's (F_pl, g_c^2) are memoised per pressure
         # (``_suction_law``: suction_force_N's arithmetic, hoisted out of the step).
         self._ell = np.asarray(s0.lengths_m, dtype=np.float64)
-        self._ell_K = np.broadcast_to(self._ell, (K, N))
         self._half_t = 0.5 * s0.thickness_m
         self._half_ell = 0.5 * self._ell
         self._n_links = N
@@ -464,14 +463,14 @@ class PneumaticGripper(LeafSystem):
                 # a few links (a single lift): one by one, cheaper than a dozen array
                 # operations; the same arithmetic in the same order as the branch below
                 half_t, standoff = self._half_t, self._standoff
-                for k, i, G_i, z_i, e_i, ell_i in zip(
+                for j, i, G_i, z_i, e_i, ell_i in zip(
                         kk.tolist(), ii.tolist(), G.tolist(), z[kk, ii].tolist(),
                         e[kk, ii].tolist(), self._ell[ii].tolist(), strict=True):
                     g_i = max(z_i - half_t, 0.0) + standoff
-                    xT_k = x_T[k]
-                    proj_i = abs(e_i.real * xT_k.real + e_i.imag * xT_k.imag)
-                    suction[k, i] = -((F_pl * proj_i * ell_i) * G_i
-                                      / (1.0 + g_i * g_i / gc2)) * z_T[k]
+                    xT_j = x_T[j]
+                    proj_i = abs(e_i.real * xT_j.real + e_i.imag * xT_j.imag)
+                    suction[j, i] = -((F_pl * proj_i * ell_i) * G_i
+                                      / (1.0 + g_i * g_i / gc2)) * z_T[j]
             else:
                 g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
                 e_i, xT_i = e[kk, ii], x_T[kk]

@@ -71,11 +71,11 @@ RELEASE_TAU_S = 4.0
 """Time constant of the simulated static hold's pressure release (s): the pressure falls by
 ~5 % in the 0.2 s a strip takes to come off, so P0 is found to about one 5 kPa step."""
 RELEASE_FLOOR_KPA = 1.0
+"""The release ends when the pressure reaches this (kPa): a strip held below it gets P0 = 5."""
 STUDY_SAMPLE_RATE_HZ = 50.0
 """The rate (Hz) at which the study's runs sample the state to judge "held" (a trial reads no
 wrench; the plant's step is the scenario's either way). The batched trials
 (``cell.lift_batch``) sample at the same rate, so both judge by the same samples."""
-"""The release ends when the pressure reaches this (kPa): a strip held below it gets P0 = 5."""
 
 
 @dataclass
@@ -85,7 +85,8 @@ class SearchResult:
     Attributes:
         p_min_kpa: the least pressure meeting the criterion (inf if none up to 600 kPa).
         runs: simulated runs (trials, and the static-hold runs that found P0).
-        p0_kpa: the protocol's starting pressure.
+        p0_kpa: P0, the grid's floor (with ``bisect`` on the planar model: as measured on
+            trial 0's first successful run; NaN if trial 0 never succeeded).
         trials: (pressure, seed, held, wall s) of every trial, in order.
         p0_runs: of ``runs``, those that found P0.
         lost_in: per trial, the stage in which the strip was lost ("" if held; "" for trial
@@ -217,11 +218,20 @@ def planar_trial_p0(scenario: Scenario, material_number: int, method: str,
                       **_planar_kwargs(scenario, num_links))
     t_release = r.schedule.t_lift_end_s + hold_s
     df = r.samples
-    trial_part = df[df["t_s"].to_numpy() <= t_release + 1e-9]
+    t = df["t_s"].to_numpy()
+    # the samples a plain trial (ending at t_release) has: t_k = k period <= t_release - period
+    period = 1.0 / STUDY_SAMPLE_RATE_HZ
+    trial_part = df[t <= period * math.floor(t_release / period + 1e-9) - period + 1e-9]
     summary = _summary(trial_part, r.schedule)
     held = bool(summary["held"])
+    if held and r.summary["t_stopped_s"] is not None:
+        # stopped by a drop: held only if still held at the first sample after the trial
+        after = t > trial_part["t_s"].iloc[-1] + 1e-9
+        held = bool(after.any() and df["held"].to_numpy()[after][0])
+        if not held:
+            summary.update(held=False, t_drop_s=summary["t_drop_s"] or t_release)
     if not held:
-        return False, outcome(_Judged(summary, r.schedule))[1] or "hold", None
+        return False, outcome(_Judged(summary, r.schedule))[1], None
     return True, "", _p0_from_release(r, t_release)
 
 
@@ -396,15 +406,14 @@ class _Trials:
             seeds = [self.base_seed + i for i in todo]
             try:
                 outs = self.batch(*self.args, pressure, seeds, self.num_links)
-            except SimulationDivergedError as err:
-                raise SimulationDivergedError(
-                    f"trials of material {self.args[1]}, method {self.args[2]} at {pressure:g} "
-                    f"kPa (seeds {seeds[0]}-{seeds[-1]}) diverged: {err}") from None
-            share = (time.perf_counter() - t0) / len(todo)
-            for i, seed, (held, lost_in) in zip(todo, seeds, outs, strict=True):
-                self.cache[(pressure, i)] = bool(held)
-                self.log.append((pressure, seed, bool(held), share))
-                self.lost_in.append(lost_in)
+            except SimulationDivergedError:
+                outs = None  # one copy diverged: each trial alone (which names the culprit)
+            if outs is not None:
+                share = (time.perf_counter() - t0) / len(todo)
+                for i, seed, (held, lost_in) in zip(todo, seeds, outs, strict=True):
+                    self.cache[(pressure, i)] = bool(held)
+                    self.log.append((pressure, seed, bool(held), share))
+                    self.lost_in.append(lost_in)
         return [self(pressure, i) for i in indices]
 
 
@@ -434,7 +443,8 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
        succeeds; trials that succeeded at a lower pressure are known to succeed at the answer
        and are not rerun.
 
-    About 2 sqrt(2 k0) + ``confirm`` runs, plus one per failing confirmation and step, against
+    About sqrt(2 k0) + log2(sqrt(2 k0)) + ``confirm`` runs, plus one per failing confirmation
+    and step, against
     the paper protocol's k0 + ``confirm`` and 1 + ``confirm`` more per step. Only the
     ``paper`` protocol runs every trial at the final pressure.
     """
@@ -455,7 +465,9 @@ def bisect_protocol(trials: _Trials, p0: float, confirm: int) -> float:
         # P0 measured on trial 0's run (``search_task``): the answer lies above it, and trial
         # 0 succeeds there if it succeeded at a lower pressure
         lo = max(lo, math.floor((trials.p0 - p0) / STEP_KPA + 1e-9))
-        hi = max(hi, min(lo + 1, k_max))
+        if lo >= k_max:
+            return math.inf
+        hi = max(hi, lo + 1)
     while hi - lo > 1:
         mid = (lo + hi) // 2
         if ok(mid, 0):
@@ -485,7 +497,10 @@ def search_task(scenario: Scenario, material_number: int, method: str, protocol:
     (``planar_trial_p0``: the release after the hold), and the answer is the larger of the
     search's and P0 + 5 kPa: under the monotonicity bisect assumes, every trial that succeeds
     at a lower pressure succeeds at P0 + 5, so this is the criterion's answer on the grid
-    above P0. It saves the separate static-hold run (a whole lift) per search.
+    above this P0. It saves the separate static-hold run (a whole lift) per search. This P0 is
+    a different measurement from ``static_hold``'s (trial 0's seed and placement noise, lifted
+    at the probe's pressure, released after the whole hold): the two protocols' answers agree
+    whenever the answer exceeds P0 + 5 by either measurement, as in the whole study.
     """
     if protocol not in ("paper", "bisect"):
         raise InputError("--protocol", "paper or bisect", protocol)
@@ -496,6 +511,8 @@ def search_task(scenario: Scenario, material_number: int, method: str, protocol:
         p_star = bisect_protocol(trials, 0.0, confirm)
         p0, p0_runs = (math.nan if trials.p0 is None else trials.p0), 0
         p_min = p_star if math.isnan(p0) else max(p_star, p0 + STEP_KPA)
+        if p_min > MAX_PRESSURE_KPA:
+            p_min = math.inf
     else:
         p0, p0_runs = static_hold(scenario, material_number, method, num_links)
         trials = _Trials(scenario, material_number, method, num_links, base_seed, trial, batch)

@@ -334,3 +334,22 @@ def test_trial_measuring_p0_judges_the_trial_as_the_plain_trial():
     assert abs(p0 - p0_separate) <= STEP_KPA
     # a trial that loses the strip in the grasp measures nothing
     assert planar_trial_p0(sc, 2, "D", 20.0, 0, 12) == (False, "grasp", None)
+
+
+def test_bisect_with_p0_at_the_top_of_the_range_finds_nothing():
+    """A trial-0 P0 at or above 600 kPa leaves no grid pressure above P0 within the range: no
+    answer (inf), as the paper protocol gives with that P0."""
+    def trial(scenario, number, method, pressure, seed, links):
+        return pressure >= 50.0
+
+    def trial_p0(scenario, number, method, pressure, seed, links):
+        held = trial(scenario, number, method, pressure, seed, links)
+        return held, "" if held else "grasp", 600.0 if held else None
+
+    def hold(scenario, number, method, links):
+        return 600.0, 0
+
+    scenario = load_scenario()
+    paper = search_task(scenario, 2, "D", "paper", 10, 20, 0, trial, hold)
+    bisect = search_task(scenario, 2, "D", "bisect", 10, 20, 0, trial, hold, None, trial_p0)
+    assert paper.p_min_kpa == bisect.p_min_kpa == math.inf
