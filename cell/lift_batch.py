@@ -19,7 +19,8 @@ Same physics as K separate ``simulate_lift`` runs, with two documented differenc
   the study's single trials, ``cell.pressure_study.STUDY_SAMPLE_RATE_HZ``), and no sensor is
   simulated (a trial needs no wrench).
 
-A batch ends when every copy has lost its strip (checked every 0.25 s, as a single run does)
+A batch ends when every copy has lost its strip (``cell.lift_sim.run_checking_drops``, as a
+single run does)
 or at the end of the schedule. The result of a batch is reproducible: the same paths, seeds
 and order give the same outcomes; a trial's outcome can in principle depend on its batch
 mates at the solver's tolerance (the pressure study always batches the same trials for the
@@ -58,7 +59,9 @@ from cell.lift_sim import (
     _set_carrier_start,
     add_lift_setup,
     divergence_limits,
+    lost_stage,
     make_schedule,
+    run_checking_drops,
 )
 from cell.pneumatic import PneumaticConstants, PneumaticGripper, calibrated_constants
 from models import PACKAGE_XML
@@ -69,7 +72,6 @@ from planning.paths import LiftPath
 COPY_SPACING_M = 1.0
 """Distance between neighbouring copies along the world's y axis (m)."""
 BATCH_SAMPLE_RATE_HZ = 50.0
-CHECK_PERIOD_S = 0.25
 
 
 @dataclass(frozen=True)
@@ -209,27 +211,9 @@ def simulate_lift_batch(
     limits = np.max([divergence_limits(plant, setup.strip) for setup in setups], axis=0)
     simulator.set_monitor(_make_monitor(plant, limits))
     simulator.Initialize()
-    held_once = np.zeros(K, dtype=bool)
-    decided = np.zeros(K, dtype=bool)
-    t = 0.0
-    try:
-        while t < s0.t_end_s - 1e-9:
-            t = min(t + CHECK_PERIOD_S, s0.t_end_s)
-            simulator.AdvanceTo(t)
-            for k, setup in enumerate(setups):
-                if decided[k]:
-                    continue
-                if _quick_held(plant, pc, setup.strip, setup.gripper_body, X_GTc, constants):
-                    held_once[k] = True
-                elif held_once[k] or t > s0.t_lift_start_s:
-                    decided[k] = True
-            if decided.all():
-                break
-    except RuntimeError as err:
-        if isinstance(err, SimulationDivergedError):
-            raise
-        raise SimulationDivergedError(f"simulation failed at t = {root.get_time():.4f} s: {err}") \
-            from err
+    run_checking_drops(simulator, s0, lambda: [
+        _quick_held(plant, pc, setup.strip, setup.gripper_body, X_GTc, constants)
+        for setup in setups])
     return _outcomes(plant, setups, X_GTc, log_x.FindLog(root), period, s0, constants)
 
 
@@ -264,15 +248,9 @@ def _outcomes(plant, setups: list[LiftSetup], X_GTc: RigidTransform, log, period
                                         constants.face_radius_m)
         lost = after & ~held
         t_drop = float(t[np.argmax(lost)]) if lost.any() else None
-        ok = bool(held[-1]) and not lost.any()
-        grasped = bool(held[grasp].any())
-        if ok:
-            stage = ""
-        elif not grasped or t_drop is None:
-            stage = "grasp"
-        else:
-            stage = str(schedule.stage(np.array([t_drop]))[0])
-        out.append(BatchOutcome(held=ok, grasped=grasped, t_drop_s=t_drop, lost_in=stage,
+        summary = {"held": bool(held[-1]) and not lost.any(), "grasped": bool(held[grasp].any()),
+                   "t_drop_s": t_drop}
+        out.append(BatchOutcome(**summary, lost_in=lost_stage(summary, schedule),
                                 t_s=t, free_end_x_m=free_x))
     return out
 

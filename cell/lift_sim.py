@@ -579,29 +579,13 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
     pc = plant.GetMyMutableContextFromRoot(root)
     _set_carrier_start(plant, pc, carrier_instance, q_des)
 
-    held_once = False
-    t_stopped: float | None = None
     monitor = _make_monitor(plant, divergence_limits(plant, strip))
     simulator.set_monitor(monitor)
     simulator.Initialize()
-    try:
-        if stop_when_dropped:
-            t = 0.0
-            while t < schedule.t_end_s - 1e-9:
-                t = min(t + 0.25, schedule.t_end_s)
-                simulator.AdvanceTo(t)
-                if _quick_held(plant, pc, strip, gripper_body, X_GTc, constants):
-                    held_once = True
-                elif held_once or t > schedule.t_lift_start_s:
-                    t_stopped = t
-                    break
-        else:
-            simulator.AdvanceTo(schedule.t_end_s)
-    except RuntimeError as err:
-        if isinstance(err, SimulationDivergedError):
-            raise
-        raise SimulationDivergedError(f"simulation failed at t = {root.get_time():.4f} s: {err}") \
-            from err
+    t_stopped = run_checking_drops(
+        simulator, schedule,
+        (lambda: [_quick_held(plant, pc, strip, gripper_body, X_GTc, constants)])
+        if stop_when_dropped else None)
 
     payload = None
     if compensate_payload:
@@ -628,6 +612,57 @@ def _wire_and_run(*, builder, plant, scene_graph, strip, material, method, press
                       positions=positions)
 
 
+
+
+CHECK_PERIOD_S = 0.25
+"""How often a run that stops when dropped checks whether its strips are still held (s)."""
+
+
+def run_checking_drops(simulator: Simulator, schedule: TcpSchedule,
+                       held_now: Callable[[], list[bool]] | None) -> float | None:
+    """Advances an initialised simulator to the schedule's end. With ``held_now`` (whether
+    each strip is held now), it checks every ``CHECK_PERIOD_S`` and stops once every strip is
+    lost: not held after having been held, or not held once the lift has begun. Returns that
+    check's time, or None if the run went to the end.
+
+    Raises:
+        SimulationDivergedError: the monitor saw a blow-up, or the contact solver failed.
+    """
+    root = simulator.get_context()
+    try:
+        if held_now is None:
+            simulator.AdvanceTo(schedule.t_end_s)
+            return None
+        held_once: NDArray[np.bool_] | None = None
+        lost: NDArray[np.bool_] | None = None
+        t = 0.0
+        while t < schedule.t_end_s - 1e-9:
+            t = min(t + CHECK_PERIOD_S, schedule.t_end_s)
+            simulator.AdvanceTo(t)
+            held = np.asarray(held_now(), dtype=bool)
+            if held_once is None or lost is None:
+                held_once, lost = np.zeros_like(held), np.zeros_like(held)
+            lost |= ~held & (held_once | (t > schedule.t_lift_start_s))
+            held_once |= held & ~lost
+            if lost.all():
+                return t
+        return None
+    except RuntimeError as err:
+        if isinstance(err, SimulationDivergedError):
+            raise
+        raise SimulationDivergedError(f"simulation failed at t = {root.get_time():.4f} s: {err}") \
+            from err
+
+
+def lost_stage(summary: dict, schedule: TcpSchedule) -> str:
+    """The stage in which a lift lost its strip, from its summary (``held``, ``grasped``,
+    ``t_drop_s``): "grasp" (never held, or lost before the lift began), "lift", "hold", or ""
+    if held."""
+    if summary["held"]:
+        return ""
+    if not summary["grasped"] or summary["t_drop_s"] is None:
+        return "grasp"
+    return str(schedule.stage(np.array([summary["t_drop_s"]]))[0])
 
 
 def _set_carrier_start(plant: MultibodyPlant, context: Context, instance: ModelInstanceIndex,

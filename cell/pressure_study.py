@@ -204,7 +204,7 @@ def planar_trial_p0(scenario: Scenario, material_number: int, method: str,
     ``simulated_static_hold`` (the strip has hung at the end pose for the whole hold). The
     trial's outcome is judged at the end of its hold, before the release, so it is the one
     ``planar_trial`` gives. Returns (held, stage lost in, P0 or None if not held)."""
-    from cell.lift_sim import _summary, simulate_lift
+    from cell.lift_sim import _summary, lost_stage, simulate_lift
     from planning.materials import material
 
     dx, _, _ = placement_noise(seed)
@@ -231,16 +231,8 @@ def planar_trial_p0(scenario: Scenario, material_number: int, method: str,
         if not held:
             summary.update(held=False, t_drop_s=summary["t_drop_s"] or t_release)
     if not held:
-        return False, outcome(_Judged(summary, r.schedule))[1], None
+        return False, lost_stage(summary, r.schedule), None
     return True, "", _p0_from_release(r, t_release)
-
-
-@dataclass
-class _Judged:
-    """A summary and schedule, for ``outcome``."""
-
-    summary: dict
-    schedule: object
 
 
 def placement_noise(seed: int) -> tuple[float, float, float]:
@@ -261,15 +253,9 @@ def perturbed(scenario: Scenario, seed: int) -> Scenario:
 def outcome(result) -> tuple[bool, str]:
     """(held at the end, the stage in which the strip was lost: "grasp" (never held), "lift",
     "hold", or "" if held) of a simulated lift."""
-    summary = result.summary
-    if summary["held"]:
-        return True, ""
-    if not summary["grasped"]:
-        return False, "grasp"
-    t_drop = summary["t_drop_s"]
-    if t_drop is None:  # held during the grasp, lost before the lift began
-        return False, "grasp"
-    return False, str(result.schedule.stage(np.array([t_drop]))[0])
+    from cell.lift_sim import lost_stage
+
+    return bool(result.summary["held"]), lost_stage(result.summary, result.schedule)
 
 
 def planar_trial(scenario: Scenario, material_number: int, method: str, pressure_kpa: float,
