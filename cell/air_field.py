@@ -18,14 +18,38 @@ from numpy.typing import NDArray
 from dexlift.cell.air_laws import (
     PneumaticConstants,
     face_weight_table,
-    plateau_force_N,
-    porous_factor,
+    gap_law,
+    jet_force_bound_N,
+    leak_factor,
     supply_flow_m3_per_s,
 )
 from dexlift.cell.strip import Strip
 
-SCALAR_SUCTION_MAX = 12
-"""Up to this many links under the faces, the suction is evaluated link by link."""
+FloatArray = NDArray[np.float64]
+
+RIM_SAMPLES = 24
+"""Rim angles over the half circle at which law 4 reads the strip's exit gap."""
+
+
+
+def heights_along_face(nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
+                       z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128],
+                       s_query_m: FloatArray, *, half_thickness_m: float, cap_m: float,
+                       ) -> FloatArray:
+    """The strips' heights h above the grid face (K, M) at the positions ``s_query_m`` (M,)
+    along each face's x_T, from their nodes (K, N + 1; the gripped edge last), clipped to
+    [0, cap_m]; a position the strip does not reach (its gripped edge has slid past it) gets
+    ``cap_m``. Read from the gripped edge towards A, the strip's s is made non-decreasing (a
+    fold back over itself is ignored); a strip behind the face plane (wrapping the rim) is at
+    h = 0 there."""
+    rel = nodes - p_STc[:, None]
+    s_n = np.maximum.accumulate((rel * x_T.conjugate()[:, None]).real[:, ::-1], axis=1)
+    h_n = np.clip((rel * z_T.conjugate()[:, None]).real[:, ::-1] - half_thickness_m, 0.0,
+                  cap_m)
+    out = np.empty((s_n.shape[0], s_query_m.size))
+    for k in range(s_n.shape[0]):
+        out[k] = np.interp(s_query_m, s_n[k], h_n[k], left=cap_m, right=cap_m)
+    return out
 
 
 class AirField:
@@ -55,6 +79,11 @@ class AirField:
         self._jet_scale = (1.0 - constants.g2_redirected_fraction) if redirect else 1.0
         self._init_laws(pressure_kpa, duration_s, list(seeds))
 
+    @property
+    def constants(self) -> PneumaticConstants:
+        """The laws' constants."""
+        return self._c
+
     def _init_laws(self, pressure_kpa: float, duration_s: float, seeds: list[int]) -> None:
         """The laws' per-step constants (hoisted out of the step) and the vibration draws."""
         c, s0 = self._c, self._strip
@@ -79,9 +108,15 @@ class AirField:
         # law 5's drag at full pressure = drag_factor * overlap / (b (R + d))
         self._drag_factor = (self._jet_scale * self._J0 * c.face_radius_m * 0.5
                              * c.drag_coefficient * s0.width_m)
-        # the suction law's (F_pl, g_c^2), memoised per pressure (``_suction_law``)
+        self._uncovered = c.uncovered_gap_m
+        # law 4's rim: M angles phi_j = (j + 1/2) pi / M over the half circle (the strip is
+        # uniform across its width, so the other half repeats them), at s_j = R cos phi_j
+        self._s_rim = c.face_radius_m * np.cos((np.arange(RIM_SAMPLES) + 0.5) * np.pi
+                                                / RIM_SAMPLES)
+        self._rim_weight = c.rim_opening_weight
+        # laws 2 and 6 at one pressure, memoised (``_laws_at``)
         self._law_P = float("nan")
-        self._law = (0.0, 1.0)
+        self._law = (0.0, 0.0, 0.0)
 
     def pressure_at(self, t: float) -> float:
         """Supply pressure (kPa, gauge) at time t (law 7, and the optional release)."""
@@ -92,30 +127,25 @@ class AirField:
             P *= float(np.exp(-(t - self._release[0]) / self._release[1]))
         return P
 
-    def _suction_law(self, P: float) -> tuple[float, float]:
-        """(scaled plateau x porous factor, g_c^2) of law 2 at pressure P (kPa), memoised; the
-        porous factor (law 4) at the same pressure (its Lambda grows with the flow)."""
+    def _laws_at(self, P: float) -> tuple[float, float, float]:
+        """(A, g*, the jet's momentum bound) of laws 2 and 6 at pressure P (kPa), memoised."""
         if self._law_P != P:
-            c = self._c
-            Q = supply_flow_m3_per_s(P, c)
-            leak = porous_factor(P, self._strip.thickness_m, self._is_porous, c)
-            self._law = (c.suction_scale * plateau_force_N(P, c) * leak,
-                         c.rho_air_kg_per_m3 * Q * Q / (8.0 * np.pi**2 * c.inner_radius_m**2
-                                                        * P * 1e3))
+            A, g_star = gap_law(P, self._c)
+            self._law = (A, g_star, jet_force_bound_N(P, self._c))
             self._law_P = P
         return self._law
 
-    def link_forces(self, e: NDArray[np.complex128], centres: NDArray[np.complex128],
-                     x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
-                     p_STc: NDArray[np.complex128], t: float,
-                     ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
+    def link_forces(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
+                    centres: NDArray[np.complex128], x_T: NDArray[np.complex128],
+                    z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128], t: float,
+                    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
         """The suction, and the jet + vibration, on every link of the K strips, complex x + i z
-        in S (laws 2-7); None while the air is off.
+        in S (laws 2-9); None while the air is off.
 
-        ``x_T``, ``z_T`` (K,): each gripper's classic TCP axes x_T and z_T (out of the face) in
-        S's x-z plane; ``p_STc`` (K,): its origin. The hot path: every array operation here
-        runs once per plant step for the whole batch; the per-step constants are hoisted into
-        ``__init__``.
+        ``nodes`` (K, N + 1): the strips' centre-line nodes (free end first); ``x_T``, ``z_T``
+        (K,): each gripper's classic TCP axes x_T and z_T (out of the face) in S's x-z plane;
+        ``p_STc`` (K,): its origin. The hot path: every array operation here runs once per
+        plant step for the whole batch.
 
         Returns:
             (the suction (K, N), zero outside the footprints; the jet + vibration (K, N), zero
@@ -124,44 +154,58 @@ class AirField:
         P = self.pressure_at(t)
         if P <= 0.0:
             return None
-        # (s, z): the link centres along x_T and z_T
-        # Re(a conj(b)) = a . b for complex x + i z
+        A, g_star, jet_bound = self._laws_at(P)
+        xTc, zTc = x_T.conjugate()[:, None], z_T.conjugate()[:, None]
+        # (s, z): the link centres along x_T and z_T; Re(a conj(b)) = a . b for x + i z
         rel = centres - p_STc[:, None]
-        zTc = z_T.conjugate()[:, None]
-        s = (rel * x_T.conjugate()[:, None]).real
+        s = (rel * xTc).real
         z = (rel * zTc).real
         abs_s = np.abs(s)
-        Rf = self._Rf
+        inside = (abs_s < self._Rf) & (z > -self._thickness)
         suction = np.zeros(s.shape, dtype=np.complex128)
-        kk, ii = ((abs_s < Rf) & (z > -self._thickness)).nonzero()
-        if ii.size:
-            # F(g) G(s) l_p along -z_T, g = max(z - t/2, 0) + standoff, l_p = |e . x_T| ell
-            F_pl, gc2 = self._suction_law(P)
-            G = np.interp(s[kk, ii], self._s_tab, self._G_tab)
-            if ii.size <= SCALAR_SUCTION_MAX:
-                # a few links (a single lift): one by one, cheaper than a dozen array
-                # operations; the same arithmetic in the same order as the branch below
-                half_t, standoff = self._half_t, self._standoff
-                for j, i, G_i, z_i, e_i, ell_i in zip(
-                        kk.tolist(), ii.tolist(), G.tolist(), z[kk, ii].tolist(),
-                        e[kk, ii].tolist(), self._ell[ii].tolist(), strict=True):
-                    g_i = max(z_i - half_t, 0.0) + standoff
-                    xT_j = x_T[j]
-                    proj_i = abs(e_i.real * xT_j.real + e_i.imag * xT_j.imag)
-                    suction[j, i] = -((F_pl * proj_i * ell_i) * G_i
-                                      / (1.0 + g_i * g_i / gc2)) * z_T[j]
-            else:
-                g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
-                e_i, xT_i = e[kk, ii], x_T[kk]
-                proj = np.abs(e_i.real * xT_i.real + e_i.imag * xT_i.imag)
-                suction[kk, ii] = -((F_pl * proj * self._ell[ii]) * G
-                                    / (1.0 + g * g / gc2)) * z_T[kk]
+        if inside.any():
+            suction = self._suction(e, nodes, s, z, inside, x_T, z_T, p_STc, P, A, g_star)
         if self._jet_scale <= 0.0:
             return suction, np.zeros(s.shape, dtype=np.complex128)
-        # on every link (most can reach the band): the band at d = |s| - R past the rim spans
-        # z_T in [-spread d, h_e + spread d] (width b, centred h_e / 2) and a link covers
-        # z +- half of z_T; links inside the footprint (d < 0) get none.
-        d = abs_s - Rf
+        return suction, self._jet(e, s, z, abs_s, zTc, x_T, P, t, jet_bound)
+
+    def mean_exit_gap(self, nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
+                      z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128]) -> FloatArray:
+        """g_e (K,) of law 4: the strips' mean flow gap around the rim, g_s + beta x the mean
+        opening (m)."""
+        g_rim = heights_along_face(nodes, x_T, z_T, p_STc, self._s_rim,
+                                   half_thickness_m=self._half_t, cap_m=self._uncovered)
+        return np.asarray(self._rim_weight * np.mean(g_rim, axis=1) + self._standoff,
+                          dtype=np.float64)
+
+    def _suction(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
+                 s: FloatArray, z: FloatArray, inside: NDArray[np.bool_],
+                 x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
+                 p_STc: NDArray[np.complex128], P: float, A: float, g_star: float,
+                 ) -> NDArray[np.complex128]:
+        """Laws 2-5 on the links inside the footprints: F(g) G(s) l_p Phi lambda along -z_T."""
+        kk, ii = inside.nonzero()
+        G = np.interp(s[kk, ii], self._s_tab, self._G_tab)
+        g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
+        e_i, xT_i = e[kk, ii], x_T[kk]
+        w = np.abs(e_i.real * xT_i.real + e_i.imag * xT_i.imag) * self._ell[ii] * G
+        # law 4: each link sees the flow gap max(its own, the strip's mean exit gap)
+        g_e = self.mean_exit_gap(nodes, x_T, z_T, p_STc)
+        g = np.maximum(g, g_e[kk])
+        F = np.zeros(s.shape)
+        F[kk, ii] = w * (A / (g * g)) * (1.0 - g_star / g)
+        if self._is_porous:
+            F *= leak_factor(F.sum(axis=1), P, self._thickness, self._c)[:, None]
+        return -F * z_T[:, None]
+
+    def _jet(self, e: NDArray[np.complex128], s: FloatArray, z: FloatArray, abs_s: FloatArray,
+             zTc: NDArray[np.complex128], x_T: NDArray[np.complex128], P: float, t: float,
+             jet_bound: float) -> NDArray[np.complex128]:
+        """Laws 6 and 8 on the links outside the footprints, each strip's total clipped to the
+        jet's momentum bound."""
+        # the band at d = |s| - R past the rim spans z_T in [-spread d, h_e + spread d] (width
+        # b, centred h_e / 2) and a link covers z +- half of z_T; links inside get none.
+        d = abs_s - self._Rf
         half = self._half_ell * np.abs((e * zTc).real)
         spread_d = self._spread * d
         top = self._exit_gap + spread_d
@@ -172,9 +216,10 @@ class AirField:
         # drag = C overlap / (b (R + d)), R + d = |s|, b = top + spread d
         drag_C = np.divide(overlap, (top + spread_d) * abs_s, out=np.zeros(s.shape),
                            where=d >= 0.0)
+        mean = drag_C * np.sign(s) * (C * x_T[:, None])
+        total = np.abs(mean.sum(axis=1))
+        bound = self._jet_scale * jet_bound
+        clip = np.where(total > bound, bound / np.maximum(total, 1e-300), 1.0)[:, None]
         k = int(t * self._vib_rate) % self._xi.shape[0]
         # along the jet (+-x_T) and, the vibration, normal to the link (i e = (-sin, cos))
-        jet = drag_C * (np.sign(s) * (C * x_T[:, None])
-                        + (C * self._i_turbulence) * self._xi[k] * e)
-        return suction, jet
-
+        return clip * (mean + drag_C * (C * self._i_turbulence) * self._xi[k] * e)

@@ -1,66 +1,96 @@
-"""The air-force laws of the pneumatic gripper, as functions of gap and pressure.
+"""The air-force laws of the pneumatic gripper, as functions of gap, sealing and pressure.
 
 Every constant is in ``PneumaticConstants`` with its units and status (physical, ESTIMATE or
-CALIBRATED). ``cell.pneumatic.PneumaticGripper`` applies the laws to the strip's links; the
-quasi-static estimate (``cell.quasi_static``) uses the same functions. Pure numpy.
+CALIBRATED). ``cell.air_field.AirField`` applies the laws to the strip's links at every step;
+the quasi-static estimate (``cell.quasi_static``) and the pictures use the same functions.
+Pure numpy.
 
 Laws (SI units; references: cell-facts section 4; Li & Kagawa, J. Eng. Mech. 140(9), 2014
-and ASME J. Fluids Eng. 141(10):101201, 2019 for radial-outflow grippers):
+and ASME J. Fluids Eng. 141(10):101201, 2019 for radial-outflow grippers; the derivations and
+what could and could not be read of the literature: docs/design/issue-13-research.md):
 
 1. Supply flow. Isentropic nozzle of radius r_n and discharge coefficient C_n fed at the
    absolute pressure P0 = p_atm + P (P the gauge supply pressure):
-   mdot = C_n pi r_n^2 P0 sqrt(2 / (R T0)) psi(max(p_atm / P0, 0.528)),
+   mdot = kappa C_n pi r_n^2 P0 sqrt(2 / (R T0)) psi(max(p_atm / P0, 0.528)),
    psi(x)^2 = gamma/(gamma-1) (x^(2/gamma) - x^((gamma+1)/gamma)); the max() is choking
    (above about 1.9 bar absolute mdot is proportional to P0). Q = mdot / rho (m^3/s, ambient).
-2. Suction of the radial outflow between the face (annulus r0 ... R) and a parallel sheet at
-   flow gap g: inviscid, F_in(g) = rho Q^2 / (4 pi g^2) * [ln(R/r0) - (1 - r0^2/R^2)/2] (N).
-   At tiny gaps the gap inlet, not the nozzle, limits the flow and the suction plateaus at
-   F_pl = 2 pi r0^2 P [ln(R/r0) - (1 - r0^2/R^2)/2]; the two are joined smoothly as
-   F(g) = F_pl F_in / (F_pl + F_in) = F_pl / (1 + (g / g_c)^2), g_c^2 = rho Q^2/(8 pi^2 r0^2 P).
-   The anti-vibration grid holds the material ``grid_standoff_m`` off the flow channel, so the
-   flow gap is g = h + grid_standoff with h the gap from the strip's surface to the grid face:
-   the force is bounded (F(standoff) at contact), smooth in h, and decays as 1/h^2 beyond a
-   few mm. Repulsion (viscous, total pressure) is not an explicit force: the grid's contact
-   (implicit in SAP) carries the normal load. No stiff explicit force acts on the tiny links.
+   kappa (``flow_scale``, CALIBRATED) scales the nozzle's effective area: the one number that
+   sets the size of every air effect below (suction ~ Q^2, repulsion gap ~ 1/Q, leak ~ F / Q,
+   rim jet ~ Q^2) together, so they stay consistent with one another and with the momentum
+   the air carries, and the air consumption with them.
+2. Force against gap, over the whole gap range (a sheet parallel to the face at flow gap g):
+   the inviscid radial diffuser's suction A / g^2 and the laminar lubrication (viscous)
+   repulsion of the same flow V / g^3,
+       F(g) = A / g^2 - V / g^3 = (A / g^2) (1 - g* / g),
+       A = rho Q^2 B / (4 pi),  B = ln(R / r0) - (1 - r0^2 / R^2) / 2,
+       V = 12 mu Q I,  I = R^2 / 4 - (r0^2 / 2) ln(R / r0) - r0^2 / 4,
+   with F = 0 at the levitation gap g* = V / A, a stable region g* < g < 1.5 g*, the peak at
+   1.5 g* and the decaying tail ~ 1/g^2: the shape Li & Kagawa (2014) and the ASME 2019 work
+   describe (repulsion ~ 1/h^3 at small gaps, a stable equilibrium, a peak, an unstable tail).
+   No constant beyond the nozzle and face geometry: g* = 0.13 mm and the peak 0.20 mm at the
+   calibrated flow (105 kPa), inside the 0.1-0.3 mm commercial grippers are quoted at. The
+   anti-vibration grid holds the material ``grid_standoff_m`` (g_s) off the flow channel, so
+   the flow gap is g = h + g_s with h the gap from the strip's surface to the grid face; a
+   strip on the grid sits in the tail (g_s > 1.5 g*). Drawn up from h = 5 mm, a light sheet's
+   end rises once F(h) exceeds its weight and bending shear, then snaps onto the grid as the
+   force grows: a lower pressure grips it from closer (the paper's observation).
 3. Distribution over the face: the local suction pressure of the radial flow is proportional
    to (1/r^2 - 1/R^2) (Bernoulli with u = Q / (2 pi r g)), held at its r0 value inside r0.
    Integrated across the strip's width it gives a weight G(s) along the face axis x_T
    (normalised: its integral over the whole face is 1); a link whose centre is at s (|s| < R)
-   and whose length projects to l_p on x_T receives F(h_link) G(s) l_p along -z_T (towards
-   the face), at its centre. Local-gap approximation: each link uses its own gap h.
-   Links behind the face plane get no suction. The reaction (the same force, reversed) acts
-   on the gripper body, so the sensor sees the suction only through the strip's weight and
-   contact, as on the real device.
-4. Porous leak (``porous`` materials): air drawn through the fabric (Darcy, permeance
-   K = K_ref t_ref / t in m/(s Pa), thinner is leakier) refills the suction region. To first
-   order the pressure deficit falls by 1 / (1 + Lambda), Lambda = K * F(0) / Q: the leak flow
-   through the face area A at the calibrated mean deficit of a sheet resting on the grid,
-   F(0) / A, over the supply flow Q. Thin, porous material 1 leaks most.
-5. Outflow on the strip outside the footprint: the radial outflow leaves the rim at
-   V_R = Q / (2 pi R h_e) as a plane wall jet along +-x_T, of momentum flux per unit rim
-   length J0 = rho Q V_R / (2 pi R), decaying as J0 R / (R + d) with the distance d past the
-   rim, spreading to the width b = h_e + 2 d tan(theta_j) centred h_e/2 in front of the face.
-   A link outside the footprint intercepts the part of the jet its projection on z_T covers
-   (overlap o, m); the drag on it is C_d (J / b) / 2 * width * o along the jet (top-hat jet
-   dynamic pressure rho V^2 / 2 = J / (2 b); C_d = 1.2, a plate normal to a flow). No reaction
-   on the gripper (the outflow's momentum is balanced by the air, not by the device).
-   G1 sends all of its outflow along the face plane; G2's rounded rim turns the fraction
-   ``g2_redirected_fraction`` to the side away from the material, so its jet is scaled by
-   1 - that fraction.
-6. Vibration: turbulent, flapping outflow loads each link in the jet with a random force
+   and whose length projects to l_p on x_T receives F(g_link) G(s) l_p Phi lambda along -z_T,
+   at its centre. The reaction (the same force, reversed) acts on the gripper body, so the
+   sensor sees the suction only through the strip's weight and contact, as on the real device.
+4. Depressurisation: with the nozzle fixing Q and one core pressure, the flow leaves each rim
+   sector in proportion to its exit gap, so the suction over the face is that of a parallel
+   sheet at the strip's MEAN exit gap around the rim, g_e = g_s + beta (1 / 2 pi)
+   closed-integral h(R cos phi) d phi, h the strip's height above the grid at the rim point (a
+   sector the strip does not cover, or covers farther than ``uncovered_gap_m`` off the grid,
+   counts as ``uncovered_gap_m``). Each link then sees the flow gap max(g_link, g_e): a
+   parallel sheet (the grasp) and a strip leaving tangentially at A (T2) keep the local-gap
+   law; a strip peeling at an angle, bending over the edge, or whose gripped edge slides
+   towards or past the far rim loses suction over the whole face. beta
+   (``rim_opening_weight``, CALIBRATED, in [0, 1]) is the share of the rim opening the exit
+   flow sees: 1 is the mean-exit-gap law (the strong end: every sector's flow proportional to
+   its exit gap), 0 the local-gap law (the weak end: an inviscid sector model whose throat is
+   the inner gap 2 pi r0 g_s, 12.5 x narrower than the rim, barely feels a peel at the rim).
+5. Porous leak (``porous`` materials): air drawn through the fabric under the face (Darcy,
+   permeance K = K_ref t_ref / t in m/(s Pa), thinner is leakier) refills the suction region.
+   The leak flow is K times the integral of the local deficit, K F, against the supply flow Q:
+   self-consistently (the leak lowers the deficit that drives it) the deficit falls by
+   lambda = 2 / (1 + sqrt(1 + 4 Lambda0)), Lambda0 = K F0 / Q, F0 the leak-free suction on the
+   strip at its CURRENT gaps (one value per gripper and step): a porous strip 5 mm off the face
+   leaks 36 x less than one on the grid.
+6. G1's outflow. The flow leaves the rim at V_R = Q / (2 pi R h_e) as a plane wall jet along
+   +-x_T, of momentum flux per unit rim length J0 = rho Q V_R / (2 pi R), decaying as
+   J0 R / (R + d) with the distance d past the rim and spreading to the width
+   b = h_e + 2 d tan(theta_j), centred h_e / 2 in front of the face (and so reaching behind the
+   face plane by d tan(theta_j): a strip wrapping the rim meets it). A link outside the
+   footprint intercepts the part of the jet its projection on z_T covers (overlap o, m); the
+   drag on it is C_d (J / b) / 2 * width * o along the jet. Momentum is conserved: the jet's
+   total load on one strip is clipped to what the half of the rim jet heading towards it can
+   give by being turned back, 2 mdot V_R / pi (``jet_force_bound_N``). G2's rounded rim turns
+   the fraction ``g2_redirected_fraction`` of its outflow away from the material (its jet, the
+   vibration and the flutter below are scaled by 1 - that fraction).
+7. Flutter: no law of its own. G1's random jet load (law 8) moves the strip where it leaves
+   the face; where the strip is peeled open at the rim this modulates the exit gap, and law 4
+   turns that into suction lost over the whole face; a strip sealed at the rim (T2) does not
+   open. G2 keeps 1 - ``g2_redirected_fraction`` of the load.
+8. Vibration: turbulent, flapping outflow loads each link in the jet with a random force
    normal to the link of standard deviation ``turbulence_intensity`` x its mean drag,
    piecewise constant over 1 / ``vibration_rate_hz``; the sequence is drawn once from
    ``numpy.random.default_rng(seed)`` (same seed, same forces).
-7. Valve: the supply pressure ramps linearly from 0 to P over ``valve_ramp_s`` after the air
+9. Valve: the supply pressure ramps linearly from 0 to P over ``valve_ramp_s`` after the air
    is switched on (line filling; an estimate). Optionally (``release``) it then decays
    exponentially from a given time (the pressure study's static-hold search).
 
-Calibration: exactly ONE number, ``PneumaticConstants.suction_scale`` (s_cal, dimensionless),
-multiplies the suction law (2-4; the leak's Lambda is evaluated with the calibrated deficit).
-It is the smallest scale at which method D (T2 + G2) lifts material 2 at 105 kPa (the
-paper's minimum pressure for it), found by bisection with ``cell.calibration.calibrate_suction_
-scale`` (see there for the resolution and the strip discretisation it used). Everything else
-(jet, vibration, geometry, nozzle) is an a-priori estimate, named below, and not tuned.
+Calibration: exactly TWO numbers, both on material 2 (``cell.calibration``; ``dexlift
+calibrate`` re-derives them): ``flow_scale`` kappa, the smallest at which method D (T2 + G2)
+lifts material 2 at 105 kPa (D binds in the grasp), and ``rim_opening_weight`` beta, the largest
+at which method A (T1 + G1) still lifts it at 125 kPa (the paper's minimum for A; A binds in the
+lift) with that kappa. They are stored once, in ``CALIBRATION``; none is keyed by material or
+method. The friction of the lying part is Drake's single (kinetic) coefficient: static friction
+is not modelled (Drake's discrete plant ignores mu_static; see docs/simulation.md).
 """
 
 from __future__ import annotations
@@ -79,11 +109,14 @@ FloatArray = NDArray[np.float64]
 class PneumaticConstants:
     """Every constant of the air-force laws (SI units; sources and status in the comments).
 
-    ``suction_scale`` is the ONE calibrated number; all others are physical constants or
-    a-priori estimates.
+    ``flow_scale`` and ``rim_opening_weight`` are the TWO calibrated numbers (their defaults here
+    are the uncalibrated laws: the nozzle as estimated and the whole mean rim opening;
+    ``calibrated_constants()`` gives the calibrated ones);
+    all others are physical constants or a-priori estimates.
     """
 
     rho_air_kg_per_m3: float = 1.204  # air at 20 C, 1 atm
+    mu_air_Pa_s: float = 1.81e-5  # air at 20 C
     p_atm_Pa: float = 101_325.0
     T0_K: float = 293.15
     R_air_J_per_kgK: float = 287.05
@@ -92,7 +125,9 @@ class PneumaticConstants:
     nozzle_cd: float = 0.8  # ESTIMATE: discharge coefficient of a short nozzle
     inner_radius_m: float = 2.0e-3  # ESTIMATE: r0, where the radial outflow starts
     face_radius_m: float = 0.5 * FACE_DIAMETER_M  # D / 2, models/gripper/gripper.yaml
-    grid_standoff_m: float = 1.0e-3  # ESTIMATE: grid face to flow channel
+    grid_standoff_m: float = 1.0e-3  # ESTIMATE: g_s, grid face to flow channel
+    uncovered_gap_m: float = 5.0e-3  # ESTIMATE: law 4's gap of an uncovered rim sector (the
+    #                                  grasp distance, beyond which F is ~3 % of contact)
     exit_gap_m: float = 0.3e-3  # ESTIMATE: h_e, jet thickness at the rim (V_R tens of m/s)
     jet_spread_tan: float = 0.11  # plane-jet half-width growth rate (about 6 deg)
     drag_coefficient: float = 1.2  # plate normal to a flow (cell-facts 4)
@@ -102,25 +137,44 @@ class PneumaticConstants:
     permeance_ref_m_per_sPa: float = 1.0e-3  # ESTIMATE: 10 cm^3/(cm^2 s) at 100 Pa (denim) ...
     permeance_ref_thickness_m: float = 0.5e-3  # ... for a 0.5 mm fabric; K ~ 1 / thickness
     valve_ramp_s: float = 0.05  # ESTIMATE: valve opening and line filling
-    suction_scale: float = 1.0  # CALIBRATED (see module docstring); 1.0 = uncalibrated law
+    flow_scale: float = 1.0  # CALIBRATED kappa (law 1); 1.0 = the uncalibrated nozzle
+    rim_opening_weight: float = 1.0  # CALIBRATED beta (law 4); 1.0 = the whole mean opening
 
 
-CALIBRATED_SUCTION_SCALE: float | None = 4.8724
-"""Result of ``dexlift calibrate`` (``cell.calibration.calibrate_suction_scale()``: the study
-scenario, 20 links, rel_tol=0.05, bracket [0.5, 20]; trials 20 ok, 0.5 fail, 3.16 fail, 7.95 ok,
-5.01 ok, 3.98 fail, 4.47 fail, 4.73 fail, 4.87 ok): the smallest scale, to 5 %, at which method
-D lifts material 2 at 105 kPa. Rederived after issue 12's kernel and time law: the same trials,
-the same scale."""
+@dataclass(frozen=True)
+class Calibration:
+    """The two calibrated constants and the trials that gave them (``cell.calibration``)."""
+
+    flow_scale: float
+    rim_opening_weight: float
+    flow_trials: tuple[tuple[float, bool], ...] = ()
+    rim_trials: tuple[tuple[float, bool], ...] = ()
 
 
-def calibrated_constants() -> PneumaticConstants:
-    """The constants with the calibrated suction scale (1.0 if not calibrated)."""
-    scale = CALIBRATED_SUCTION_SCALE
-    return PneumaticConstants(suction_scale=1.0 if scale is None else scale)
+CALIBRATION = Calibration(
+    flow_scale=2.3274, rim_opening_weight=0.4375,
+    flow_trials=((8.0, True), (1.0, False), (2.8284, True), (1.6818, False), (2.1810, False),
+                 (2.4837, True), (2.3274, True), (2.2530, False), (2.2899, False)),
+    rim_trials=((1.0, False), (0.0, True), (0.5, False), (0.25, True), (0.375, True),
+                (0.4375, True), (0.46875, False), (0.453125, False)))
+"""The ONE place of the calibrated constants: the result of ``dexlift calibrate``
+(``cell.calibration.calibrate()``, the ``study`` scenario, kappa to 2 % in [1, 8], beta to 0.02
+in [0, 1]; 72 s), with its trials (value, lifted): method D lifts material 2 at 105 kPa from
+kappa = 2.33 on (Q = 80 L/min at 20 C), method A lifts it at 125 kPa up to beta = 0.44."""
+
+
+def calibrated_constants(**estimates: float) -> PneumaticConstants:
+    """The constants with the calibrated ``flow_scale`` and ``rim_opening_weight``, and any
+    constant replaced by keyword (e.g. ``grid_standoff_m=1.5e-3``, with the constants
+    recalibrated for it: the sensitivity study; ``Scenario.air_constants``)."""
+    return PneumaticConstants(**{"flow_scale": CALIBRATION.flow_scale,
+                                 "rim_opening_weight": CALIBRATION.rim_opening_weight,
+                                 **estimates})
 
 
 def supply_flow_m3_per_s(pressure_kpa: float, c: PneumaticConstants) -> float:
-    """Volumetric supply flow Q at ambient density (law 1), m^3/s; 0 for P <= 0."""
+    """Volumetric supply flow Q at ambient density (law 1, with ``flow_scale``), m^3/s; 0 for
+    P <= 0."""
     P = pressure_kpa * 1e3
     if P <= 0.0:
         return 0.0
@@ -128,44 +182,76 @@ def supply_flow_m3_per_s(pressure_kpa: float, c: PneumaticConstants) -> float:
     g = c.gamma
     x = max(c.p_atm_Pa / P0, (2.0 / (g + 1.0)) ** (g / (g - 1.0)))
     psi = np.sqrt(g / (g - 1.0) * (x ** (2.0 / g) - x ** ((g + 1.0) / g)))
-    mdot = (c.nozzle_cd * np.pi * c.nozzle_radius_m**2 * P0
+    mdot = (c.flow_scale * c.nozzle_cd * np.pi * c.nozzle_radius_m**2 * P0
             * np.sqrt(2.0 / (c.R_air_J_per_kgK * c.T0_K)) * psi)
     return float(mdot / c.rho_air_kg_per_m3)
 
 
-def _bracket(c: PneumaticConstants) -> float:
-    r = c.inner_radius_m / c.face_radius_m
-    return float(np.log(1.0 / r) - 0.5 * (1.0 - r * r))
+def _radial_integrals(c: PneumaticConstants) -> tuple[float, float]:
+    """(B, I) of law 2: the inviscid and the viscous radial integrals over r0 ... R."""
+    R, r0 = c.face_radius_m, c.inner_radius_m
+    B = float(np.log(R / r0) - 0.5 * (1.0 - r0 * r0 / (R * R)))
+    I_m2 = float(R * R / 4.0 - 0.5 * r0 * r0 * np.log(R / r0) - 0.25 * r0 * r0)
+    return B, I_m2
 
 
-def plateau_force_N(pressure_kpa: float, c: PneumaticConstants) -> float:
-    """F_pl (law 2), unscaled, N."""
-    return 2.0 * np.pi * c.inner_radius_m**2 * max(pressure_kpa, 0.0) * 1e3 * _bracket(c)
+def gap_law(pressure_kpa: float, c: PneumaticConstants) -> tuple[float, float]:
+    """(A in N m^2, g* in m) of law 2 at the gauge pressure P: F(g) = A / g^2 (1 - g* / g).
+    (0, 0) for P <= 0."""
+    Q = supply_flow_m3_per_s(pressure_kpa, c)
+    if Q <= 0.0:
+        return 0.0, 0.0
+    B, I_m2 = _radial_integrals(c)
+    A = c.rho_air_kg_per_m3 * Q * Q * B / (4.0 * np.pi)
+    return float(A), float(12.0 * c.mu_air_Pa_s * Q * I_m2 / A)
 
 
 def suction_force_N(h_m: FloatArray | float, pressure_kpa: float, c: PneumaticConstants,
                     ) -> FloatArray:
-    """Total suction F(h) on a sheet covering the face at gap h to the grid (law 2), scaled by
-    ``suction_scale``, N. Not including the porous leak."""
-    P = max(pressure_kpa, 0.0) * 1e3
+    """F(h) of law 2 on a sheet covering the face parallel to it at gap h to the grid (the
+    flow gap g = h + g_s; may be negative, a repulsion, for g < g*), N. No leak (law 5)."""
     h = np.maximum(np.asarray(h_m, dtype=np.float64), 0.0)
-    if P <= 0.0:
-        return np.zeros_like(h)
-    Q = supply_flow_m3_per_s(pressure_kpa, c)
-    F_pl = plateau_force_N(pressure_kpa, c)
-    gc2 = c.rho_air_kg_per_m3 * Q * Q / (8.0 * np.pi**2 * c.inner_radius_m**2 * P)
+    A, g_star = gap_law(pressure_kpa, c)
     g = h + c.grid_standoff_m
-    return c.suction_scale * F_pl / (1.0 + g * g / gc2)
+    return np.asarray(A / (g * g) * (1.0 - g_star / g), dtype=np.float64)
+
+
+def flow_gap_force_N(g_m: FloatArray | float, pressure_kpa: float, c: PneumaticConstants,
+                     ) -> FloatArray:
+    """F of law 2 against the flow gap g itself (no grid; for the force-against-gap picture
+    and its stable region and peak), N."""
+    g = np.asarray(g_m, dtype=np.float64)
+    A, g_star = gap_law(pressure_kpa, c)
+    return np.asarray(A / (g * g) * (1.0 - g_star / g), dtype=np.float64)
+
+
+def leak_factor(F0_N: FloatArray | float, pressure_kpa: float, thickness_m: float,
+                c: PneumaticConstants) -> FloatArray:
+    """lambda of law 5 for leak-free suctions F0 (N) on a porous strip of this thickness."""
+    Q = supply_flow_m3_per_s(pressure_kpa, c)
+    F0 = np.maximum(np.asarray(F0_N, dtype=np.float64), 0.0)
+    if Q <= 0.0:
+        return np.ones_like(F0)
+    K = c.permeance_ref_m_per_sPa * c.permeance_ref_thickness_m / thickness_m
+    return np.asarray(2.0 / (1.0 + np.sqrt(1.0 + 4.0 * K * F0 / Q)), dtype=np.float64)
 
 
 def porous_factor(pressure_kpa: float, thickness_m: float, porous: bool,
-                  c: PneumaticConstants) -> float:
-    """1 / (1 + Lambda) of law 4 (1 for non-porous materials)."""
+                  c: PneumaticConstants, h_m: float = 0.0) -> float:
+    """lambda of law 5 for a sheet parallel to the face at gap h (default: on the grid); 1 for
+    non-porous materials."""
     if not porous or pressure_kpa <= 0.0:
         return 1.0
-    K = c.permeance_ref_m_per_sPa * c.permeance_ref_thickness_m / thickness_m
-    lam = K * float(suction_force_N(0.0, pressure_kpa, c)) / supply_flow_m3_per_s(pressure_kpa, c)
-    return float(1.0 / (1.0 + lam))
+    F0 = suction_force_N(h_m, pressure_kpa, c)
+    return float(leak_factor(F0, pressure_kpa, thickness_m, c))
+
+
+def jet_force_bound_N(pressure_kpa: float, c: PneumaticConstants) -> float:
+    """Law 6's momentum bound, N: the half of the rim jet heading towards the strip, turned
+    right back, 2 mdot V_R / pi."""
+    Q = supply_flow_m3_per_s(pressure_kpa, c)
+    V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
+    return float(2.0 * c.rho_air_kg_per_m3 * Q * V_R / np.pi)
 
 
 def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
@@ -186,11 +272,15 @@ def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
 
 
 __all__ = [
-    "CALIBRATED_SUCTION_SCALE",
+    "CALIBRATION",
+    "Calibration",
     "PneumaticConstants",
     "calibrated_constants",
     "face_weight_table",
-    "plateau_force_N",
+    "flow_gap_force_N",
+    "gap_law",
+    "jet_force_bound_N",
+    "leak_factor",
     "porous_factor",
     "suction_force_N",
     "supply_flow_m3_per_s",

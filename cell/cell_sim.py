@@ -20,7 +20,7 @@ from pydrake.systems.framework import DiagramBuilder
 from dexlift.cell.kernel import AirSupply, RunRequest, run_rigs
 from dexlift.cell.lift_result import LiftResult, lift_result
 from dexlift.cell.lift_sim import LiftOptions
-from dexlift.cell.pneumatic import PneumaticConstants, calibrated_constants
+from dexlift.cell.pneumatic import PneumaticConstants
 from dexlift.cell.rig import build_cell_rig
 from dexlift.cell.robot_carrier import RobotCarrier
 from dexlift.cell.scenario import Scenario
@@ -84,7 +84,7 @@ def simulate_cell_lift(*, scenario: Scenario, material: Material, method: str,
     sc = method_scenario(scenario, m)
     sim, opts = sc.simulation, options or LiftOptions()
     seed = sc.random_seed if seed is None else seed
-    constants = constants or calibrated_constants()
+    constants = constants or sc.air()
     joint_plan, path = plan or verified_plan(scenario=sc, material=material, method=method)
     carrier = RobotCarrier(plan=joint_plan, working_arm=sc.working_arm)
 
@@ -101,10 +101,11 @@ def simulate_cell_lift(*, scenario: Scenario, material: Material, method: str,
         material_porous=material.porous, method=m,
         supply=AirSupply(pressure_kpa=pressure_kpa, seeds=[seed], constants=constants),
         sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=opts.stop_when_dropped,
-        sensor_rig=0, progress=opts.progress))
+        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip))
     meta = {"material": material.label, "material_number": material.number, "method": method,
             "pressure_kpa": pressure_kpa, "seed": seed, "num_links": sim.num_links,
-            "time_step_s": sc.plant_config.time_step, "suction_scale": constants.suction_scale,
+            "time_step_s": sc.plant_config.time_step, "flow_scale": constants.flow_scale,
+            "rim_opening_weight": constants.rim_opening_weight,
             "tcp": path.tcp, "gripper": m.gripper, "trajectory": m.trajectory,
             "carrier": carrier.kind, "plan_duration_s": joint_plan.duration_s,
             "gripper_version": sc.gripper, "scenario": sc}

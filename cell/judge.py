@@ -1,9 +1,13 @@
 """The one judge of a lift: whether the strip is held, when and in which stage it was lost.
 
-"held": at least one link centre inside the face's footprint (|s| < R along the classic TCP's
-x_T) within ``HELD_GAP_M`` of the grid face (and not behind it). A lift succeeds when the strip
-is held at the end and was never lost after the lift began. The same rule judges every sample
-of a single lift, every copy of a batch and the run loop's periodic drop check.
+"held": the strip seals at least ``SEALED_FRACTION_MIN`` of the face: the share of the face's
+area (each position s along the classic TCP's x_T weighted by the face's chord there) over
+which the strip lies within ``HELD_GAP_M`` of the grid face. A strip that falls, peels off, or
+slides along the face until its gripped edge uncovers half of the face is lost (the old rule,
+one link centre within 2 mm anywhere on the face, let a strip slid 40 mm along the face pass).
+A lift succeeds when the strip is held at the end and was never lost after the lift began. The
+same rule judges every sample of a single lift, every copy of a batch and the run loop's
+periodic drop check.
 """
 
 from __future__ import annotations
@@ -18,13 +22,19 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import RigidBody
 from pydrake.systems.framework import Context
 
+from dexlift.cell.air_field import heights_along_face
 from dexlift.cell.schedule import TcpSchedule
 from dexlift.cell.strip import Strip
 
 FloatArray = NDArray[np.float64]
 
 HELD_GAP_M = 2e-3
-"""A link centre within this distance of the grid face (m) counts as held."""
+"""The strip within this distance of the grid face (m) seals it there."""
+SEALED_FRACTION_MIN = 0.5
+"""An ESTIMATE: the least sealed share of the face's area at which a strip counts as held (at
+half the face the depressurisation of ``cell.air_laws`` law 4 has taken most of the suction)."""
+FACE_SAMPLES = 64
+"""Positions along the face at which the sealed fraction is read."""
 
 
 @dataclass(frozen=True)
@@ -37,12 +47,25 @@ class HeldSamples:
         alpha_A_deg: the strip's angle to x_S at A (deg): that of the first link whose centre
             lies past the face's A edge (s > R); NaN if none.
         edge_along_face_m: the gripped edge's position along the face's x_T from its centre (m).
+        sealed_fraction: the sealed share of the face's area (module docstring).
     """
 
     held: NDArray[np.bool_]
     free_end_x_m: FloatArray
     alpha_A_deg: FloatArray
     edge_along_face_m: FloatArray
+    sealed_fraction: FloatArray
+
+
+def sealed_fraction(strip: Strip, nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
+                    z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128],
+                    radius_m: float) -> FloatArray:
+    """The sealed share of the face's area (K,) (module docstring)."""
+    u = (np.arange(FACE_SAMPLES) + 0.5) / FACE_SAMPLES * 2.0 - 1.0
+    chord = np.sqrt(1.0 - u * u)
+    h = heights_along_face(nodes, x_T, z_T, p_STc, radius_m * u,
+                           half_thickness_m=0.5 * strip.thickness_m, cap_m=1.0)
+    return np.asarray((h < HELD_GAP_M) @ chord / chord.sum(), dtype=np.float64)
 
 
 def held_samples(strip: Strip, Q: FloatArray, R_STc: FloatArray, p_STc: FloatArray,
@@ -55,15 +78,15 @@ def held_samples(strip: Strip, Q: FloatArray, R_STc: FloatArray, p_STc: FloatArr
     p = (p_STc[:, 0] + 1j * p_STc[:, 2])[:, None]
     rel = centres - p
     s = (rel * x_T.conjugate()[:, None]).real
-    z = (rel * z_T.conjugate()[:, None]).real - 0.5 * strip.thickness_m
-    held = np.any((np.abs(s) < radius_m) & (z < HELD_GAP_M) & (z > -strip.thickness_m), axis=1)
+    sealed = sealed_fraction(strip, nodes, x_T, z_T, p[:, 0], radius_m)
+    held = sealed >= SEALED_FRACTION_MIN
     past = s > radius_m
     i = np.argmin(np.where(past, s, np.inf), axis=1)
     phi = np.add.accumulate(Q[:, 2:], axis=1)[np.arange(len(i)), i]  # unwrapped, unlike e's
     alpha = np.where(past.any(axis=1), np.rad2deg(phi), np.nan)
     edge = ((nodes[:, -1] - p[:, 0]) * x_T.conjugate()).real
     return HeldSamples(held=held, free_end_x_m=np.asarray(Q[:, 0], dtype=np.float64),
-                       alpha_A_deg=alpha, edge_along_face_m=edge)
+                       alpha_A_deg=alpha, edge_along_face_m=edge, sealed_fraction=sealed)
 
 
 def held_now(plant: MultibodyPlant, plant_context: Context, *, strip: Strip,

@@ -33,6 +33,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from dexlift.cell.carriers import CarrierMotion
 from dexlift.cell.ft_sensor import Nano17Sensor
+from dexlift.cell.grip_log import GripLogger
 from dexlift.cell.judge import held_now
 from dexlift.cell.pneumatic import PneumaticConstants, PneumaticGripper
 from dexlift.cell.rig import Rig
@@ -91,6 +92,7 @@ class KernelRun:
     period_s: float
     t_stopped_s: float | None
     X_GTc: RigidTransform
+    grip_log: GripLogger | None = None
 
 
 def classic_tcp_in_gripper(plant: MultibodyPlant, rig: Rig) -> RigidTransform:
@@ -260,6 +262,8 @@ class RunRequest:
     """Index of the rig whose Nano17 is simulated (None: no sensor)."""
     progress: Callable[[float, float], None] | None = None
     """Called with (t_s, t_end_s) as the run advances (``run_checking_drops``)."""
+    log_grip: bool = False
+    """Also log the sensor rig's grip forces (``cell.grip_log``)."""
 
 
 def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
@@ -286,6 +290,14 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
         plant=plant, t_tare_s=max(schedule.t_air_on_s - period, 0.0),
         rate_hz=request.sample_rate_hz, quantised=False)
     log_x, log_f = _add_logs(builder, plant, period, sensor)
+    grip = None
+    if request.log_grip and request.sensor_rig is not None:
+        rig = rigs[request.sensor_rig]
+        grip = builder.AddSystem(GripLogger(plant=plant, gripper_body=rig.gripper_body,
+                                            strip_bodies=rig.strip.bodies, X_GTc=X_GTc,
+                                            period_s=period))
+        builder.Connect(plant.get_contact_results_output_port(), grip.contact_results)
+        builder.Connect(plant.get_body_poses_output_port(), grip.body_poses)
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()
     pc = plant.GetMyMutableContextFromRoot(root)
@@ -301,4 +313,4 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
                  radius_m=radius) for rig in rigs]) if request.stop_when_dropped else None,
         request.progress)
     return KernelRun(root=root, plant=plant, air=air, state_log=log_x, wrench_log=log_f,
-                     period_s=period, t_stopped_s=t_stopped, X_GTc=X_GTc)
+                     period_s=period, t_stopped_s=t_stopped, X_GTc=X_GTc, grip_log=grip)

@@ -32,7 +32,7 @@ from pydrake.systems.framework import DiagramBuilder
 from dexlift.cell.carriers import PlanarCarrier
 from dexlift.cell.judge import lost_stage, stopped_early, summarise
 from dexlift.cell.kernel import AirSupply, RunRequest, run_rigs
-from dexlift.cell.pneumatic import PneumaticConstants, calibrated_constants
+from dexlift.cell.pneumatic import PneumaticConstants
 from dexlift.cell.rig import COPY_SPACING_M, build_table_rigs, placement_X_WS
 from dexlift.cell.samples import logged, rig_states, state_table
 from dexlift.cell.scenario import Scenario
@@ -84,7 +84,7 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
     m = method_of(method)
     sc = scenario or Scenario()
     sim = sc.simulation
-    constants = constants or calibrated_constants()
+    constants = constants or sc.air()
     carriers = [PlanarCarrier(instance_name=f"carrier_{k}",
                               tcp_speed_m_per_s=sc.planning.max_tcp_speed_m_per_s)
                 for k in range(len(seeds))]

@@ -33,8 +33,11 @@ from dexlift.cell.samples import (
 )
 from dexlift.cell.schedule import TcpSchedule
 
+FloatArray = NDArray[np.float64]
+
 SAMPLE_COLUMNS = ["t_s", "stage", "Fx_N", "Fy_N", "Fz_N", "Tx_Nm", "Ty_Nm", "Tz_Nm", "F_N",
-                  "saturated", "held", "free_end_x_m", "alpha_A_deg", "edge_slide_m", "x_m",
+                  "saturated", "held", "free_end_x_m", "alpha_A_deg", "edge_slide_m",
+                  "sealed_fraction", "x_m",
                   "y_m", "z_m", "qw", "qx", "qy", "qz", "supply_kpa"]
 """The samples table's columns, in order."""
 
@@ -46,8 +49,9 @@ class LiftResult:
     Attributes:
         samples: one row per sensor sample, ``SAMPLE_COLUMNS``: t_s, stage, the wrench at the
             Nano17 (Fx_N ... Tz_Nm, its tool frame), F_N (|F|), saturated, held,
-            free_end_x_m, alpha_A_deg, edge_slide_m, the TCP pose in the world (x_m ... qz)
-            and supply_kpa.
+            free_end_x_m, alpha_A_deg, edge_slide_m, sealed_fraction, the TCP pose in the
+            world (x_m ... qz) and supply_kpa; with ``log_grip``, also grip_normal_N and
+            grip_tangential_N (``cell.grip_log``).
         summary: held, dropped, t_drop_s, grasped, peak_F_N, slip_m, max_slip_m, saturated,
             t_stopped_s (``cell.judge``); air_flow_NL_per_min (the supply's consumption at the
             set pressure), air_per_lift_NL and compression_energy_per_lift_kJ (over the
@@ -88,6 +92,19 @@ def lift_air(samples: pd.DataFrame, pressure_kpa: float, c: PneumaticConstants) 
     return air_fields(pressure_kpa, use, c)
 
 
+def grip_columns(grip: FloatArray, t: FloatArray) -> dict[str, FloatArray]:
+    """The grip logger's N_c and T_c at the sample times t (the logger publishes at the same
+    period: matched to the nearest; NaN where it has no row)."""
+    out = {"grip_normal_N": np.full(len(t), np.nan),
+           "grip_tangential_N": np.full(len(t), np.nan)}
+    if len(grip) and len(t):
+        j = np.clip(np.searchsorted(grip[:, 0], t - 1e-9), 0, len(grip) - 1)
+        ok = np.abs(grip[j, 0] - t) < 1e-6
+        out["grip_normal_N"][ok] = grip[j[ok], 1]
+        out["grip_tangential_N"][ok] = grip[j[ok], 2]
+    return out
+
+
 def lift_result(run: KernelRun, rig: Rig, schedule: TcpSchedule, *, tcp_frame: Frame,
                 radius_m: float, spec: Nano17Spec | None, compensate_payload: bool,
                 meta: dict, constants: PneumaticConstants | None = None) -> LiftResult:
@@ -111,6 +128,8 @@ def lift_result(run: KernelRun, rig: Rig, schedule: TcpSchedule, *, tcp_frame: F
     df = pd.concat([judged, wrench], axis=1)
     df["supply_kpa"] = [run.air.pressure_at(tt) for tt in t]
     df = df[SAMPLE_COLUMNS]
+    if run.grip_log is not None:
+        df = df.assign(**grip_columns(run.grip_log.table(), t))
     summary = stopped_early(summarise(df, schedule), run.t_stopped_s)
     p_set = float(meta.get("pressure_kpa", df["supply_kpa"].max()))
     summary.update(lift_air(df, p_set, constants or run.air.constants))

@@ -21,7 +21,7 @@ from dexlift.cell.ft_sensor import Nano17Spec
 from dexlift.cell.kernel import RELEASE_DELAY_S, AirSupply, RunRequest, run_rigs
 from dexlift.cell.lift_paths import cell_lift_path
 from dexlift.cell.lift_result import LiftResult, lift_result
-from dexlift.cell.pneumatic import PneumaticConstants, calibrated_constants
+from dexlift.cell.pneumatic import PneumaticConstants
 from dexlift.cell.rig import build_table_rigs, placement_X_WS
 from dexlift.cell.scenario import Scenario
 from dexlift.cell.schedule import StageTimes
@@ -46,6 +46,8 @@ class LiftOptions:
         visuals: False builds the plant without visual geometry (faster; for runs nobody sees).
         force_output: the air forces' path into the plant (``cell.kernel.AirSupply``).
         progress: called with (t_s, t_end_s) as the simulation advances (a progress bar).
+        log_grip: also log the grip's contact forces (samples' grip_normal_N and
+            grip_tangential_N, ``cell.grip_log``).
     """
 
     stop_when_dropped: bool = False
@@ -55,6 +57,7 @@ class LiftOptions:
     visuals: bool = True
     force_output: str = "generalized"
     progress: Callable[[float, float], None] | None = None
+    log_grip: bool = False
 
 
 def method_path(scenario: Scenario, material: Material, method: Method) -> LiftPath:
@@ -92,7 +95,7 @@ def simulate_lift(*, material: Material, method: str, pressure_kpa: float,
     sc = scenario or Scenario()
     sim = sc.simulation
     opts = options or LiftOptions()
-    constants = constants or calibrated_constants()
+    constants = constants or sc.air()
     carrier = carrier or PlanarCarrier(tcp_speed_m_per_s=sc.planning.max_tcp_speed_m_per_s)
     path = path or method_path(sc, material, m)
     seed = sc.random_seed if seed is None else seed
@@ -113,10 +116,12 @@ def simulate_lift(*, material: Material, method: str, pressure_kpa: float,
     run = run_rigs(builder, plant, scene_graph, [rig], [motion], RunRequest(
         material_porous=material.porous, method=m, supply=supply,
         sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=opts.stop_when_dropped,
-        sensor_rig=0, progress=opts.progress))
+        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip))
     meta = {"material": material.label, "method": method, "pressure_kpa": pressure_kpa,
             "seed": seed, "num_links": sim.num_links, "time_step_s": sc.plant_config.time_step,
-            "suction_scale": constants.suction_scale, "tcp": path.tcp, "gripper": m.gripper,
+            "flow_scale": constants.flow_scale,
+            "rim_opening_weight": constants.rim_opening_weight, "tcp": path.tcp,
+            "gripper": m.gripper,
             "trajectory": m.trajectory, "carrier": carrier.kind}
     return lift_result(run, rig, motion.schedule, tcp_frame=tcp_frame,
                        radius_m=constants.face_radius_m, spec=opts.sensor_spec,

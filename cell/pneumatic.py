@@ -212,7 +212,7 @@ class PneumaticGripper(LeafSystem):
         p_SG = plane[:, 3] + self._p_SW_xz
         y_SG = A[:, :, 3] @ self._R_SW[1] + self._p_SW[:, 1]
         e, nodes, centres = self._strip.planar_kinematics(q)
-        forces = self._field.link_forces(e, centres, x_T, z_T, p_STc, t)
+        forces = self._field.link_forces(e, nodes, centres, x_T, z_T, p_STc, t)
         if forces is None:
             value.set_value(_NO_FORCES)
             return

@@ -94,16 +94,16 @@ def rig_states(plant: MultibodyPlant, rigs: list[Rig], X: FloatArray, X_GTc: Rig
 
 def state_table(rig: Rig, states: RigStates, t: FloatArray, schedule: TcpSchedule,
                 radius_m: float) -> pd.DataFrame:
-    """The judge's columns at the samples: t_s, stage, held, free_end_x_m, alpha_A_deg and
+    """The judge's columns at the samples: t_s, stage, held, free_end_x_m, alpha_A_deg,
     edge_slide_m (the gripped edge's slide along the face since the lift began, towards A
-    positive, m)."""
+    positive, m) and sealed_fraction (the sealed share of the face's area)."""
     h = held_samples(rig.strip, states.Q, states.R_STc, states.p_STc, radius_m)
     k_lift = min(int(np.searchsorted(t, schedule.t_lift_start_s - 1e-9)), len(t) - 1)
     edge = h.edge_along_face_m
     slide = np.where(t >= t[k_lift], edge - edge[k_lift], 0.0) if len(t) else edge
     return pd.DataFrame({"t_s": t, "stage": schedule.stage(t), "held": h.held,
                          "free_end_x_m": h.free_end_x_m, "alpha_A_deg": h.alpha_A_deg,
-                         "edge_slide_m": slide})
+                         "edge_slide_m": slide, "sealed_fraction": h.sealed_fraction})
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from dexlift.cell.air_laws import PneumaticConstants, calibrated_constants
 from dexlift.cell.io import write_text
 from dexlift.cell.scenario_settings import (
     DISCRETE_CONTACT_APPROXIMATIONS,
@@ -74,6 +75,9 @@ class Scenario:
             time step, contact model, discrete contact approximation), as in Drake's
             hardware_sim; the planner's plant is continuous.
         directives: model directives (package URIs) composing the cell without its tool.
+        air_constants: air-law constants (``cell.air_laws.PneumaticConstants`` fields) replaced
+            by name, over the calibrated ones (default none; the sensitivity study records its
+            changed estimates, and the constants it recalibrated with them, here).
     """
 
     material: int = 4
@@ -90,6 +94,7 @@ class Scenario:
     directives: list[str] = dc.field(
         default_factory=lambda: ["package://dexlift/cell/cell.dmd.yaml"]
     )
+    air_constants: dict[str, float] = dc.field(default_factory=dict)
 
     @property
     def tool_directives(self) -> str:
@@ -105,6 +110,11 @@ class Scenario:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state, plant_config=MultibodyPlantConfig(**state["plant_config"]))
+
+    def air(self) -> PneumaticConstants:
+        """The air laws' constants of this scenario: the calibrated ones with
+        ``air_constants`` applied."""
+        return calibrated_constants(**self.air_constants)
 
     def strip_material(self) -> Material:
         """The strip's material: ``material_file`` if set, else Table 1's ``material``, with
@@ -189,7 +199,12 @@ def _check(data: Any, schema: type, path: str) -> None:
 def _check_value(value: Any, tp: Any, where: str) -> None:
     """One leaf field against its type (other types, such as MultibodyPlantConfig, are left to
     ``yaml_load_typed``)."""
-    if typing.get_origin(tp) is list:
+    if typing.get_origin(tp) is dict:
+        if not isinstance(value, dict) or not all(
+                isinstance(k, str) and isinstance(v, int | float) and not isinstance(v, bool)
+                and math.isfinite(v) for k, v in value.items()):
+            raise InputError(f"scenario {where}", "a mapping of names to finite numbers", value)
+    elif typing.get_origin(tp) is list:
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
             raise InputError(f"scenario {where}", "a list of text", value)
     elif tp is float:
@@ -225,6 +240,13 @@ def validate(scenario: Scenario) -> Scenario:
     if not scenario.material_file and scenario.material not in (1, 2, 3, 4):
         raise InputError("scenario material", "one of 1, 2, 3, 4 (the paper's Table 1)",
                          scenario.material)
+    names = [f.name for f in dc.fields(PneumaticConstants)]
+    for key, value in scenario.air_constants.items():
+        if key not in names:
+            raise InputError(f"scenario air_constants.{key}", "one of the air-law constants "
+                             + ", ".join(names), detail="unknown constant")
+        if not (math.isfinite(value) and value >= 0.0):
+            raise InputError(f"scenario air_constants.{key}", "a finite number >= 0", value)
     length = scenario.strip_length_m
     if not (length == 0 or LENGTH_RANGE_M[0] <= length <= LENGTH_RANGE_M[1]):
         raise InputError("scenario strip_length_m", f"0 (the material's) or a length in "

@@ -1,31 +1,58 @@
-"""The one calibration: the stored suction scale is the threshold at which method D lifts
-material 2 at 105 kPa (the paper's figure), as ``dexlift calibrate`` re-derives it."""
+"""The calibration: two constants, fitted on material 2 alone, stored in one place, keyed by
+nothing; ``dexlift calibrate`` re-derives them."""
 
+import dataclasses
+import inspect
 import json
 import subprocess
 import sys
 
 import pytest
 
-from dexlift.cell.air_laws import CALIBRATED_SUCTION_SCALE
-from dexlift.cell.calibration import calibrate_suction_scale
+from dexlift.cell.air_field import AirField
+from dexlift.cell.air_laws import CALIBRATION, PneumaticConstants, calibrated_constants
+from dexlift.cell.calibration import calibrate
+from dexlift.cell.pneumatic import PneumaticGripper
 
-STORED = CALIBRATED_SUCTION_SCALE
+KAPPA, BETA = CALIBRATION.flow_scale, CALIBRATION.rim_opening_weight
+CALIBRATED_FIELDS = {"flow_scale", "rim_opening_weight"}
 
 
-def test_calibrate_command_brackets_the_stored_scale(tmp_path):
-    """D fails at 0.9 x the stored scale and lifts at 1.1 x it (a bracket of +-10 %, two lifts):
-    the stored constant is where the command finds the threshold."""
+def test_exactly_two_constants_are_calibrated_and_none_is_keyed_by_material_or_method():
+    """The constants' comments mark exactly two as CALIBRATED, and the laws never see which
+    material or method they act in: the air systems take the material's physical properties
+    (porous, thickness through the strip) and the gripper's version (redirect), no name."""
+    src = inspect.getsource(PneumaticConstants)
+    marked = {line.split(":")[0].strip() for line in src.splitlines() if "# CALIBRATED" in line}
+    assert marked == CALIBRATED_FIELDS
+    fields = {f.name for f in dataclasses.fields(PneumaticConstants)}
+    assert not {f for f in fields if any(w in f for w in ("material", "method", "mat_"))}
+    for cls in (AirField, PneumaticGripper):
+        params = set(inspect.signature(cls.__init__).parameters)
+        assert not params & {"material", "method", "material_number", "trajectory"}, cls
+    c = calibrated_constants()
+    assert (c.flow_scale, c.rim_opening_weight) == (KAPPA, BETA)
+    assert {f for f in fields if getattr(c, f) != getattr(PneumaticConstants(), f)} <= \
+        CALIBRATED_FIELDS
+
+
+def test_calibrate_command_brackets_the_stored_constants(tmp_path):
+    """D fails on material 2 at 105 kPa just below the stored flow scale and lifts at it; A then
+    lifts at 125 kPa at the stored rim-opening weight and fails 0.04 above it (narrow
+    brackets: four lifts). The stored constants are where the command finds the thresholds."""
     out = tmp_path / "cal.json"
     r = subprocess.run([sys.executable, "-m", "dexlift.cell.cli.main", "calibrate",
-                        "--lo", f"{0.9 * STORED:.4f}", "--hi", f"{1.1 * STORED:.4f}",
-                        "--rel-tol", "0.25", "-o", str(out)],
-                       capture_output=True, text=True, timeout=600)
+                        "--lo", f"{0.97 * KAPPA:.4f}", "--hi", f"{KAPPA:.4f}",
+                        "--rel-tol", "0.5", "--beta-lo", f"{BETA:.4f}",
+                        "--beta-hi", f"{BETA + 0.04:.4f}", "--abs-tol", "0.5", "-o", str(out)],
+                       capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr
     cal = json.loads(out.read_text())
-    assert cal["stored"] == STORED
-    assert [ok for _, ok in cal["trials"]] == [True, False]
-    assert 0.9 * STORED < STORED <= cal["suction_scale"] == pytest.approx(1.1 * STORED, rel=1e-3)
+    assert [ok for _, ok in cal["flow_trials"]] == [True, False]
+    assert cal["flow_scale"] == pytest.approx(KAPPA, rel=1e-3)
+    assert cal["stored"] == {"flow_scale": KAPPA, "rim_opening_weight": BETA}
+    assert [ok for _, ok in cal["rim_trials"]] == [False, True]
+    assert cal["rim_opening_weight"] == pytest.approx(BETA, abs=1e-4)
 
 
 def test_calibrate_refuses_a_bracket_that_does_not_hold(tmp_path):
@@ -35,8 +62,8 @@ def test_calibrate_refuses_a_bracket_that_does_not_hold(tmp_path):
 
 
 @pytest.mark.slow
-def test_calibration_reproduces_the_stored_scale():
-    """The whole bisection from [0.5, 20] to 5 % lands within 5 % of the stored constant."""
-    cal = calibrate_suction_scale()
-    print(cal)
-    assert cal.suction_scale == pytest.approx(STORED, rel=0.05)
+def test_calibration_reproduces_the_stored_constants():
+    """The whole calibration from its default brackets lands on the stored constants."""
+    cal = calibrate()
+    assert cal.flow_scale == pytest.approx(KAPPA, rel=0.02)
+    assert cal.rim_opening_weight == pytest.approx(BETA, abs=0.02)

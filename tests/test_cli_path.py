@@ -114,6 +114,6 @@ def test_bad_material_file(tmp_path, text, field):
 def test_figures(tmp_path):
     r = dexlift("figures", "-o", str(tmp_path / "figs"))
     assert r.returncode == 0, r.stderr
-    for name in ("fig4_vertical_lift.png", "fig10_dexterous_paths.png"):
+    for name in ("fig4_vertical_lift.png", "fig10_dexterous_paths.png", "air_law_force_gap.png"):
         data = (tmp_path / "figs" / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000

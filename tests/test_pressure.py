@@ -172,7 +172,7 @@ def test_release_follows_its_law_and_loses_the_strip():
     tau, P = 0.4, 150.0
     r = simulate_lift(material=m, method="D", pressure_kpa=P, path=path,
                       scenario=Scenario().with_simulation(num_links=12, hold_s=3.0),
-                      constants=PneumaticConstants(suction_scale=5.0),
+                      constants=PneumaticConstants(flow_scale=5.0 ** 0.5),
                       options=LiftOptions(release_tau_s=tau))
     df = r.samples
     t = df["t_s"].to_numpy()

@@ -8,8 +8,9 @@ The 50-link, 0.05 m/s versions are marked slow. Targets (from the brief, not loo
     strip's weight within 5 % (the model applies no net air force to the gripper itself);
 (d) too low a pressure drops the strip; (e) same seed, same rows.
 
-The suction scale used here is fixed (HOLD_SCALE at HOLD_PRESSURE_KPA), far above any
-calibration, so that (a)-(c) test the mechanics, not the force law's margin.
+The air law used here is fixed (flow scale HOLD_FLOW_SCALE at HOLD_PRESSURE_KPA, the local-gap
+law: rim-opening weight 0), far above any calibration, so that (a)-(c) test the mechanics, not
+the force law's margin.
 """
 
 from __future__ import annotations
@@ -27,10 +28,10 @@ from dexlift.planning.geometry import StripPlacement
 from dexlift.planning.materials import material
 from dexlift.planning.paths import GripperGeometry, LiftPath, catenary_length, lift_path
 
-HOLD_SCALE = 5.0
+HOLD_FLOW_SCALE = 5.0 ** 0.5
 HOLD_PRESSURE_KPA = 185.0
 N_FAST = 20
-STRONG = PneumaticConstants(suction_scale=HOLD_SCALE)
+STRONG = PneumaticConstants(flow_scale=HOLD_FLOW_SCALE, rim_opening_weight=0.0)
 
 
 def planar(*, speed: float | None = None, **simulation) -> Scenario:

@@ -1,4 +1,4 @@
-"""``dexlift calibrate``: re-derives the air-force law's one calibrated constant."""
+"""``dexlift calibrate``: re-derives the air-force laws' two calibrated constants."""
 
 from __future__ import annotations
 
@@ -16,16 +16,25 @@ from dexlift.planning.errors import InputError
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "calibrate", help="re-derive the suction scale: D lifts material 2 at 105 kPa",
-        description="Finds, by geometric bisection, the smallest suction scale at which method "
-                    "D lifts material 2 at 105 kPa on the planar carrier (the paper's figure), "
-                    "and compares it with the stored constant "
-                    "(dexlift.cell.air_laws.CALIBRATED_SUCTION_SCALE). Nothing is written "
-                    "into the code: the constant is changed by hand, in that one place.")
-    p.add_argument("--lo", type=ranged("scale"), default=0.5, help="bracket's low end (fails)")
-    p.add_argument("--hi", type=ranged("scale"), default=20.0, help="bracket's high end (lifts)")
-    p.add_argument("--rel-tol", type=ranged("rel_tol"), default=0.05,
-                   help="stop when hi / lo <= 1 + this (default 0.05)")
+        "calibrate", help="re-derive the two constants: D lifts material 2 at 105 kPa, A at 125",
+        description="Finds, by bisection on material 2 alone, the flow scale (the smallest at "
+                    "which method D lifts it at 105 kPa) and then the rim-opening weight (the "
+                    "largest at which method A still lifts it at 125 kPa), and compares them "
+                    "with the stored constants (dexlift.cell.air_laws.CALIBRATION). Nothing is "
+                    "written into the code: the constants are changed by hand, in that one "
+                    "place.")
+    p.add_argument("--lo", type=ranged("scale"), default=1.0,
+                   help="flow scale bracket's low end (D fails; default 1)")
+    p.add_argument("--hi", type=ranged("scale"), default=8.0,
+                   help="flow scale bracket's high end (D lifts; default 8)")
+    p.add_argument("--rel-tol", type=ranged("rel_tol"), default=0.02,
+                   help="flow scale: stop when hi / lo <= 1 + this (default 0.02)")
+    p.add_argument("--beta-lo", type=ranged("weight"), default=0.0,
+                   help="rim-opening weight bracket's low end (A lifts; default 0)")
+    p.add_argument("--beta-hi", type=ranged("weight"), default=1.0,
+                   help="rim-opening weight bracket's high end (default 1)")
+    p.add_argument("--abs-tol", type=ranged("abs_tol"), default=0.02,
+                   help="rim-opening weight: stop when hi - lo <= this (default 0.02)")
     add_scenario_arguments(p, default_name="study")
     p.add_argument("-o", "--output", type=Path, metavar="FILE",
                    help="also write the result and every trial as JSON")
@@ -33,20 +42,30 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dexlift.cell.air_laws import CALIBRATED_SUCTION_SCALE
-    from dexlift.cell.calibration import calibrate_suction_scale
+    from dexlift.cell.air_laws import CALIBRATION
+    from dexlift.cell.calibration import calibrate
 
     if not args.lo < args.hi:
         raise InputError("--lo", f"a number below --hi ({args.hi:g})", args.lo)
+    if not args.beta_lo < args.beta_hi:
+        raise InputError("--beta-lo", f"a number below --beta-hi ({args.beta_hi:g})",
+                         args.beta_lo)
     scenario = scenario_from_args(args)
-    cal = calibrate_suction_scale(scenario=scenario, lo=args.lo, hi=args.hi,
-                                  rel_tol=args.rel_tol)
-    for scale, ok in cal.trials:
-        print(f"scale {scale:.4f}: {'lifts' if ok else 'fails'}", file=sys.stderr)
-    print(f"suction scale {cal.suction_scale:.4f} (stored: {CALIBRATED_SUCTION_SCALE})")
+    cal = calibrate(scenario=scenario, flow_bracket=(args.lo, args.hi), rel_tol=args.rel_tol,
+                    rim_bracket=(args.beta_lo, args.beta_hi), abs_tol=args.abs_tol)
+    for kappa, ok in cal.flow_trials:
+        print(f"flow scale {kappa:.4f}: D {'lifts' if ok else 'fails'}", file=sys.stderr)
+    for beta, ok in cal.rim_trials:
+        print(f"rim-opening weight {beta:.4f}: A {'lifts' if ok else 'fails'}", file=sys.stderr)
+    print(f"flow scale {cal.flow_scale:.4f} (stored {CALIBRATION.flow_scale:.4f}); "
+          f"rim-opening weight {cal.rim_opening_weight:.4f} "
+          f"(stored {CALIBRATION.rim_opening_weight:.4f})")
     if args.output is not None:
         write_text(args.output, json.dumps({
-            "suction_scale": cal.suction_scale, "stored": CALIBRATED_SUCTION_SCALE,
-            "rel_tol": args.rel_tol, "trials": cal.trials}, indent=1) + "\n")
+            "flow_scale": cal.flow_scale, "rim_opening_weight": cal.rim_opening_weight,
+            "stored": {"flow_scale": CALIBRATION.flow_scale,
+                       "rim_opening_weight": CALIBRATION.rim_opening_weight},
+            "rel_tol": args.rel_tol, "abs_tol": args.abs_tol,
+            "flow_trials": cal.flow_trials, "rim_trials": cal.rim_trials}, indent=1) + "\n")
         save_resolved(scenario, args.output)
     return EXIT_OK

@@ -128,6 +128,8 @@ RANGES: dict[str, NumberRange] = {
     "gripper_diameter": NumberRange(0.0, 0.5, "m", lo_open=True),
     "scale": NumberRange(0.0, 1000.0, lo_open=True),
     "rel_tol": NumberRange(0.0, 1.0, lo_open=True),
+    "abs_tol": NumberRange(0.0, 1.0, lo_open=True),
+    "weight": NumberRange(0.0, 1.0),
 }
 """The one table of the command line's numeric flags and their accepted ranges (by argparse
 dest); ``ranged`` turns an entry into an argparse type, so a bad value exits 2 with one line

@@ -56,14 +56,29 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
     c = subparsers.add_parser(
         "compare", help="methods A-D for a material: Fig. 15-style plot and force table",
-        description="Simulates methods A-D (two at a time) at one pressure and writes "
-                    "fig15_forces.png, forces.csv (peak and hold-stage forces) and each run.")
+        description="Simulates methods A-D (two at a time) at one pressure (or each at its "
+                    "own: --method-pressures) and writes fig15_forces.png, holding_margin.png "
+                    "(friction margin and sealed share along the lift), forces.csv (peak and "
+                    "hold-stage forces) and each run.")
     add_lift_arguments(c)
     c.add_argument("-o", "--output-dir", type=Path, required=True, metavar="DIR")
     c.add_argument("--workers", type=ranged("workers"), default=2,
                    help="parallel runs (default 2)")
     c.add_argument("--html", action="store_true", help="also a MeshCat replay of each run")
+    c.add_argument("--method-pressures", type=method_pressures, metavar="PA,PB,PC,PD",
+                   help="each method at its own supply pressure (kPa, A to D; e.g. each "
+                        "one's P_min from the study, as in the paper's Fig. 15) instead of "
+                        "--pressure for all")
     c.set_defaults(run=run_compare)
+
+
+def method_pressures(text: str) -> dict[str, float]:
+    """``--method-pressures``: four pressures (kPa) for methods A-D, each in the supply range."""
+    parts = text.split(",")
+    check = ranged("pressure")
+    if len(parts) != len(METHODS):
+        raise argparse.ArgumentTypeError(f"four comma-separated pressures (A,B,C,D), got {text!r}")
+    return {m: float(check(p)) for m, p in zip(METHODS, parts, strict=True)}
 
 
 def run_one(scenario, method: str, html: Path | None = None, *, show_progress: bool = False):
@@ -79,7 +94,7 @@ def run_one(scenario, method: str, html: Path | None = None, *, show_progress: b
     try:
         result = simulate_cell_lift(scenario=scenario, material=mat, method=method,
                                     pressure_kpa=scenario.simulation.pressure_kpa,
-                                    options=LiftOptions(progress=update))
+                                    options=LiftOptions(progress=update, log_grip=True))
     finally:
         if close is not None:
             close()
@@ -125,17 +140,19 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 
 def run_compare(args: argparse.Namespace) -> int:
+    from dexlift.cell.air_plots import holding_margin_figure
     from dexlift.cell.force_plots import fig15_force_profiles, force_table
 
     scenario = scenario_from_args(args)
-    pressure = scenario.simulation.pressure_kpa
+    pressures = args.method_pressures or {m: scenario.simulation.pressure_kpa for m in METHODS}
     out: Path = args.output_dir
     jobs = {}
     with ProcessPoolExecutor(max_workers=args.workers) as pool, \
             bar(total=len(METHODS), desc="lifts", unit="lift") as done:
         for m in METHODS:
             html = out / f"replay_method_{m}.html" if args.html else None
-            jobs[pool.submit(run_one, scenario, m, html)] = m
+            sc_m = scenario.with_simulation(pressure_kpa=pressures[m])
+            jobs[pool.submit(run_one, sc_m, m, html)] = m
         results = {}
         for job in as_completed(jobs):
             results[jobs[job]] = job.result()
@@ -147,15 +164,21 @@ def run_compare(args: argparse.Namespace) -> int:
     for m, df in runs.items():
         _write_table(df, out / f"run_method_{m}.csv")
     table = force_table(runs, summaries)
-    table.insert(0, "pressure_kpa", pressure)
+    table.insert(0, "pressure_kpa", [pressures[m] for m in METHODS])
     mat = scenario.strip_material()
     table.insert(0, "material", mat.number if mat.number is not None else mat.name)
     _write_table(table, out / "forces.csv")
-    fig = fig15_force_profiles(runs, title=f"Total force at the Nano17, {mat.label}, "
-                               f"{pressure:g} kPa (simulated; cf. paper Fig. 15)")
+    at = (f"{pressures['A']:g} kPa" if len(set(pressures.values())) == 1 else
+          "A-D at " + " / ".join(f"{pressures[m]:g}" for m in METHODS) + " kPa")
+    fig = fig15_force_profiles(runs, title=f"Total force at the Nano17, {mat.label}, {at} "
+                               "(simulated; cf. paper Fig. 15)")
     write_with(out / "fig15_forces.png", lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    fig = holding_margin_figure(runs, friction=mat.f_gripper,
+                                title=f"Holding margin along the lift, {mat.label}, {at}")
+    write_with(out / "holding_margin.png", lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
     save_resolved(scenario, out / "forces.csv")
     for m in METHODS:
         print(summary_line(m, summaries[m]))
-    print(f"wrote {out / 'fig15_forces.png'}, {out / 'forces.csv'}", file=sys.stderr)
+    print(f"wrote {out / 'fig15_forces.png'}, {out / 'holding_margin.png'}, "
+          f"{out / 'forces.csv'}", file=sys.stderr)
     return EXIT_OK

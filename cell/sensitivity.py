@@ -1,0 +1,93 @@
+"""Sensitivity of the predictions to the a-priori estimates (issue 13, item 8).
+
+For each estimate of ``cell.air_laws.PneumaticConstants`` in ``ESTIMATES``, at -50 % and +50 %
+of its value: the calibration is redone with it (``cell.calibration.calibrate``: kappa from D
+on material 2 at 105 kPa, beta from A at 125 kPa), then methods A and D are searched on
+materials 1, 3 and 4 (``cell.pressure_study``, bisect, the same seeds as the nominal row),
+and the row reports both constants, each P_min and A's excess over D. The question: does the
+trend (A above D on every material; the A-over-D rank) survive, and how far do the
+reductions move? Every variant is recorded in its scenario's ``air_constants``.
+
+What is varied and how (the estimates the issue names that live in the air laws):
+``grid_standoff_m`` (g_s), ``exit_gap_m`` (h_e, the rim jet's thickness),
+``uncovered_gap_m`` (law 4's gap of an uncovered sector), ``permeance_ref_m_per_sPa``
+(the fabrics' permeance), ``drag_coefficient`` and ``turbulence_intensity`` (the jet), and
+G2's kept outflow 1 - ``g2_redirected_fraction`` (varied as the kept share, 0.1 +-50 %).
+Not varied here: the materials' bending rigidities and the strip's overhang C and the face
+diameter D (material and geometry data, not air-law constants; the study takes them from
+Table 1 and the gripper model).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+from dexlift.cell.air_laws import PneumaticConstants
+from dexlift.cell.calibration import calibrate, calibration_scenario
+from dexlift.cell.pressure_study import run_study, study_specs
+from dexlift.cell.scenario import Scenario
+
+ESTIMATES = ("grid_standoff_m", "exit_gap_m", "uncovered_gap_m", "permeance_ref_m_per_sPa",
+             "drag_coefficient", "turbulence_intensity", "g2_kept_fraction")
+"""The varied estimates (``g2_kept_fraction`` is 1 - ``g2_redirected_fraction``)."""
+FACTORS = (0.5, 1.5)
+MATERIALS = (1, 3, 4)
+METHODS = ("A", "D")
+PAPER_A_OVER_D_PCT = {1: 35.0, 2: 19.0, 3: 76.0, 4: 65.0}
+"""The paper's A over D (%), from its Fig. 11 minimum pressures."""
+
+
+def estimate_value(name: str, factor: float) -> dict[str, float]:
+    """The constants that set estimate ``name`` to ``factor`` x its value."""
+    nominal = PneumaticConstants()
+    if name == "g2_kept_fraction":
+        kept = (1.0 - nominal.g2_redirected_fraction) * factor
+        return {"g2_redirected_fraction": 1.0 - kept}
+    return {name: getattr(nominal, name) * factor}
+
+
+def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: int,
+                scenario: Scenario | None = None) -> dict:
+    """One row of the table: recalibrate with the estimate changed, then search A and D."""
+    t0 = time.perf_counter()
+    estimates = {} if name == "nominal" else estimate_value(name, factor)
+    sc = scenario or calibration_scenario()
+    cal = calibrate(scenario=sc, estimates=estimates)
+    air = {**estimates, "flow_scale": cal.flow_scale,
+           "rim_opening_weight": cal.rim_opening_weight}
+    study_sc = dataclasses.replace(sc, air_constants=air)
+    specs = study_specs(materials=list(MATERIALS), methods=list(METHODS), protocol="bisect",
+                        confirm=confirm, base_seed=base_seed)
+    results = run_study(scenario=study_sc, specs=specs, model="planar", executor=executor)
+    row: dict = {"estimate": name, "factor": factor,
+                 **{f"value_{k}": v for k, v in estimates.items()},
+                 "flow_scale": cal.flow_scale, "rim_opening_weight": cal.rim_opening_weight}
+    p = {(r.material, r.method): r.p_min_kpa for r in results}
+    for n in MATERIALS:
+        pa, pd_ = p[(n, "A")], p[(n, "D")]
+        row[f"P_A_{n}"], row[f"P_D_{n}"] = pa, pd_
+        row[f"A_over_D_pct_{n}"] = 100.0 * (pa / pd_ - 1.0) if np.isfinite(pa + pd_) else np.nan
+    row["A_above_D_all"] = all(row[f"A_over_D_pct_{n}"] > 0.0 for n in MATERIALS)
+    order = sorted(MATERIALS, key=lambda n: -row[f"A_over_D_pct_{n}"])
+    row["rank_1_3_4"] = " > ".join(str(n) for n in order)
+    row["wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
+                      estimates: tuple[str, ...] = ESTIMATES,
+                      progress: Callable[[dict], None] | None = None) -> pd.DataFrame:
+    """The nominal row, then each estimate at each of ``FACTORS`` (module docstring)."""
+    rows = []
+    for name, factor in [("nominal", 1.0)] + [(e, f) for e in estimates for f in FACTORS]:
+        row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
+                          base_seed=base_seed)
+        rows.append(row)
+        if progress is not None:
+            progress(row)
+    return pd.DataFrame(rows)

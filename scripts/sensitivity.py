@@ -1,0 +1,43 @@
+"""Sensitivity of the A-over-D predictions to the air laws' a-priori estimates (issue 13, 8).
+
+    python scripts/sensitivity.py --workers 2 -o sensitivity.csv [--confirm 2] [--only NAME ...]
+
+Each estimate at -50 % and +50 %, the calibration redone, A and D searched on materials 1, 3, 4
+(``dexlift.cell.sensitivity``). About 3-4 minutes per row on 2 workers; 15 rows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from dexlift.cell.executors import make_executor
+from dexlift.cell.io import write_with
+from dexlift.cell.sensitivity import ESTIMATES, sensitivity_table
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--confirm", type=int, default=2, help="confirmations per search")
+    ap.add_argument("--only", nargs="*", choices=ESTIMATES, default=list(ESTIMATES))
+    ap.add_argument("-o", "--output", type=Path, required=True)
+    args = ap.parse_args()
+
+    def show(row: dict) -> None:
+        cells = ", ".join(f"{k} {row[k]:.0f}" for k in row if k.startswith("A_over_D"))
+        print(f"{row['estimate']} x{row['factor']:g}: kappa {row['flow_scale']:.3f}, beta "
+              f"{row['rim_opening_weight']:.3f}; {cells}; rank {row['rank_1_3_4']} "
+              f"({row['wall_s']:.0f} s)", file=sys.stderr, flush=True)
+
+    with make_executor(workers=args.workers, scheduler=None) as ex:
+        table = sensitivity_table(executor=ex, confirm=args.confirm,
+                                  estimates=tuple(args.only), progress=show)
+    write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    print(f"wrote {args.output}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
