@@ -35,14 +35,15 @@ EXAMPLE_MATERIAL = (Path(__file__).resolve().parents[1] / "models" / "materials"
 def hand_mass_flow(pressure_kpa: float, c: PneumaticConstants = C) -> float:
     """Isentropic nozzle, by the energy equation: the exit expands to p_atm (or, choked, to
     the sonic state), T_e = T0 (p_e / P0)^((g - 1) / g), v_e = sqrt(2 cp (T0 - T_e)),
-    mdot = C_d A p_e / (R T_e) v_e."""
+    mdot = kappa C_d A p_e / (R T_e) v_e (kappa: the calibrated flow scale, law 1)."""
     g, R, T0 = c.gamma, c.R_air_J_per_kgK, c.T0_K
     P0 = c.p_atm_Pa + pressure_kpa * 1e3
     p_star = P0 * (2.0 / (g + 1.0)) ** (g / (g - 1.0))
     p_e = max(c.p_atm_Pa, p_star)
     T_e = T0 * (p_e / P0) ** ((g - 1.0) / g)
     v_e = math.sqrt(2.0 * g / (g - 1.0) * R * (T0 - T_e))
-    return c.nozzle_cd * math.pi * c.nozzle_radius_m**2 * p_e / (R * T_e) * v_e
+    return (c.flow_scale * c.nozzle_cd * math.pi * c.nozzle_radius_m**2 * p_e / (R * T_e)
+            * v_e)
 
 
 def hand_nl_per_min(pressure_kpa: float) -> float:
@@ -63,7 +64,7 @@ def test_normal_flow_is_the_isentropic_nozzle_in_normal_litres(pressure_kpa, cho
         hand_nl_per_min(pressure_kpa), rel=1e-9)
     if choked:  # the textbook choked flow: C_d A P0 sqrt(g / (R T0)) (2 / (g + 1))^3
         g = C.gamma
-        choked_mdot = (C.nozzle_cd * math.pi * C.nozzle_radius_m**2 * P0
+        choked_mdot = (C.flow_scale * C.nozzle_cd * math.pi * C.nozzle_radius_m**2 * P0
                        * math.sqrt(g / (C.R_air_J_per_kgK * C.T0_K))
                        * (2.0 / (g + 1.0)) ** ((g + 1.0) / (2.0 * (g - 1.0))))
         assert hand_mass_flow(pressure_kpa) == pytest.approx(choked_mdot, rel=1e-12)

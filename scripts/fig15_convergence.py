@@ -1,0 +1,101 @@
+"""Fig. 15 for material 4, each method at its own P_min, and the convergence of its peaks.
+
+    python scripts/fig15_convergence.py --pressures 140,135,130,125 [--links 50] [--workers 2]
+                                        [-o DIR]
+
+Runs methods A-D in the cell (the robot follows its verified plan) at the given pressures
+(kPa, A to D: each method's simulated P_min from the study), at the plant's time step of 2 ms
+and again at 1 ms, and prints per method the lift stage's peak |F| at the Nano17 at both steps
+and their ratio (the issue's goal: within 15 %), the grasp stage's mean and the hold's
+standard deviation. With -o, writes the 2 ms run's Fig. 15 and holding-margin pictures and
+the table there (``dexlift compare`` draws the same pictures for one time step).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
+from pathlib import Path
+
+import pandas as pd
+
+from dexlift.cell.air_plots import holding_margin_figure
+from dexlift.cell.cell_sim import simulate_cell_lift
+from dexlift.cell.force_plots import fig15_force_profiles
+from dexlift.cell.io import write_with
+from dexlift.cell.lift_sim import LiftOptions
+from dexlift.cell.scenario import load_scenario
+from dexlift.planning.materials import material
+from dexlift.planning.methods import METHODS
+
+MATERIAL = 4
+
+
+def one(method: str, pressure_kpa: float, time_step_s: float, links: int) -> pd.DataFrame:
+    sc = load_scenario(name="default").with_simulation(num_links=links)
+    sc = dataclasses.replace(sc, material=MATERIAL, plant_config=dataclasses.replace(
+        sc.plant_config, time_step=time_step_s))
+    r = simulate_cell_lift(scenario=sc, material=material(MATERIAL), method=method,
+                           pressure_kpa=pressure_kpa, options=LiftOptions(log_grip=True))
+    return r.samples.assign(held_at_end=bool(r.summary["held"]))
+
+
+def stats(df: pd.DataFrame) -> dict:
+    lift, hold, grasp = (df[df.stage == s] for s in ("lift", "hold", "grasp"))
+    return {"held": bool(df["held_at_end"].iloc[0]), "peak_lift_N": float(lift.F_N.max()),
+            "grasp_mean_N": float(grasp.F_N[grasp.t_s > grasp.t_s.max() - 0.5].mean()),
+            "hold_std_N": float(hold.F_N.std())}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pressures", required=True, help="A,B,C,D in kPa")
+    ap.add_argument("--links", type=int, default=50)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("-o", "--output-dir", type=Path)
+    args = ap.parse_args()
+    pressures = dict(zip(METHODS, map(float, args.pressures.split(",")), strict=True))
+    jobs = [(m, dt) for dt in (0.002, 0.001) for m in METHODS]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links),
+                                       jobs), strict=True))
+    rows = []
+    for m in METHODS:
+        a, b = stats(runs[(m, 0.002)]), stats(runs[(m, 0.001)])
+        rows.append({"method": m, "pressure_kpa": pressures[m], "held_2ms": a["held"],
+                     "held_1ms": b["held"], "peak_lift_2ms_N": a["peak_lift_N"],
+                     "peak_lift_1ms_N": b["peak_lift_N"],
+                     "peak_ratio_2ms_over_1ms": a["peak_lift_N"] / b["peak_lift_N"],
+                     "grasp_mean_2ms_N": a["grasp_mean_N"], "hold_std_2ms_N": a["hold_std_N"],
+                     "hold_std_1ms_N": b["hold_std_N"]})
+    table = pd.DataFrame(rows)
+    print(table.to_string(index=False, float_format="%.4f"))
+    if args.output_dir is not None:
+        out = args.output_dir
+        at = "A-D at " + " / ".join(f"{pressures[m]:g}" for m in METHODS) + " kPa"
+        two = {m: runs[(m, 0.002)] for m in METHODS}
+        mat = material(MATERIAL)
+        for name, fig in (
+                ("fig15_forces.png", fig15_force_profiles(
+                    two, title=f"Total force at the Nano17, {mat.label}, {at} (simulated, "
+                               "each at its P_min; cf. paper Fig. 15)")),
+                ("holding_margin.png", holding_margin_figure(
+                    two, friction=mat.f_gripper,
+                    title=f"Holding margin along the lift, {mat.label}, {at}"))):
+            write_with(out / name, partial(fig.savefig, dpi=120, format="png"))
+        write_with(out / "fig15_convergence.csv",
+                   lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+        print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int) -> pd.DataFrame:
+    method, dt = job
+    return one(method, pressures[method], dt, links)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
