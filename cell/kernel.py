@@ -293,9 +293,9 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
     grip = None
     if request.log_grip and request.sensor_rig is not None:
         rig = rigs[request.sensor_rig]
-        grip = builder.AddSystem(GripLogger(plant=plant, gripper_body=rig.gripper_body,
-                                            strip_bodies=rig.strip.bodies, X_GTc=X_GTc,
-                                            period_s=period))
+        grip = GripLogger(plant=plant, gripper_body=rig.gripper_body,
+                          strip_bodies=rig.strip.bodies, X_GTc=X_GTc, period_s=period)
+        builder.AddSystem(grip)
         builder.Connect(plant.get_contact_results_output_port(), grip.contact_results)
         builder.Connect(plant.get_body_poses_output_port(), grip.body_poses)
     simulator = Simulator(builder.Build())

@@ -82,7 +82,7 @@ def main() -> int:
                 ("fig15_forces.png", fig15_force_profiles(
                     two, title=f"Total force at the Nano17, {mat.label}, {at} (simulated, "
                                "each at its P_min; cf. paper Fig. 15)")),
-                ("holding_margin.png", holding_margin_figure(
+                ("holding_margin_material4.png", holding_margin_figure(
                     two, friction=mat.f_gripper,
                     title=f"Holding margin along the lift, {mat.label}, {at}"))):
             write_with(out / name, partial(fig.savefig, dpi=120, format="png"))

@@ -53,12 +53,23 @@ def test_protocols_agree_with_the_oracle(number, method):
     assert all(held for p, _, held, _ in paper.trials if p == paper.p_min_kpa)
 
 
-def test_bisect_needs_fewer_runs_over_the_study():
+def test_bisect_needs_fewer_runs_where_the_search_is_long():
+    """Over the 16 searches of the quasi-static study: where P_min lies 6 or more steps above
+    P0, bisect needs fewer runs than the paper's protocol; closer, at most one more (its
+    growing probes overshoot a short search by one)."""
     scenario = load_scenario()
-    runs = {protocol: sum(search_task(scenario, SearchSpec(n, m, protocol, 10), QS).runs
-                          for n in (1, 2, 3, 4) for m in "ABCD")
-            for protocol in ("paper", "bisect")}
-    assert runs["bisect"] < runs["paper"]
+    long_searches = 0
+    for n in (1, 2, 3, 4):
+        for m in "ABCD":
+            paper = search_task(scenario, SearchSpec(n, m, "paper", 10), QS)
+            bisect = search_task(scenario, SearchSpec(n, m, "bisect", 10), QS)
+            k = round((paper.p_min_kpa - paper.p0_kpa) / STEP_KPA)
+            if k >= 6:
+                long_searches += 1
+                assert bisect.runs < paper.runs, (n, m, k)
+            else:
+                assert bisect.runs <= paper.runs + 1, (n, m, k)
+    assert long_searches >= 1  # both cases occur
 
 
 def test_dask_cluster_gives_the_same_results_as_local_processes():

@@ -148,6 +148,9 @@ def _t2_check(*, speed: float | None, time_step_s: float | None) -> None:
 
 
 def test_hold_reads_hanging_weight() -> None:
+    """The Nano17's hold reading is the hanging strip's weight, and so is the grid's
+    tangential (friction) force on the strip logged by ``cell.grip_log``: the face is
+    vertical, the strip hangs along it."""
     m = material(3)
     base = lift_path("T2", strip_length_m=m.length_m, k=m.k_covering, thickness_m=m.thickness_m)
     wp = base.waypoints[["segment", "z_strip_m", "x_strip_m", "alpha_deg"]]
@@ -158,7 +161,8 @@ def test_hold_reads_hanging_weight() -> None:
     path = LiftPath(method="T2", tcp="shifted", waypoints=pd.concat([wp, extra]))
     r = simulate_lift(material=m, method="D", pressure_kpa=HOLD_PRESSURE_KPA, path=path,
                       scenario=planar(num_links=N_FAST, hold_s=1.5, speed=0.2,
-                                      compensate_payload=True), constants=STRONG)
+                                      compensate_payload=True), constants=STRONG,
+                      options=LiftOptions(log_grip=True))
     assert r.summary["held"], r.summary
     df = r.samples
     hold = df[(df["stage"] == "hold") & (df["t_s"] > df["t_s"].max() - 1.0)]
@@ -166,6 +170,8 @@ def test_hold_reads_hanging_weight() -> None:
     F = hold["F_N"].mean()
     print(f"hold reading {F * 1e3:.2f} mN, strip weight {weight * 1e3:.2f} mN")
     assert pytest.approx(weight, rel=0.05) == F
+    assert pytest.approx(weight, rel=0.05) == hold["grip_tangential_N"].mean()
+    assert (hold["grip_normal_N"] > 0.0).all()  # the grid pushes back against the suction
 
 
 def test_low_pressure_drops() -> None:
