@@ -4,7 +4,7 @@ every link, in the strip frame S's x-z plane, as one set of array operations per
 ``AirField`` holds the per-step constants hoisted out of the step (the face weight table, the
 jet's momentum flux, the vibration draws) and evaluates, from the links' tangents and centres
 and each gripper's classic-TCP axes, the suction on the links inside the face's footprint and
-the rim jet's drag and vibration on those outside (laws 2-7). ``cell.pneumatic`` wraps it in a
+the rim jet's drag and vibration on those outside (laws 2-9). ``cell.pneumatic`` wraps it in a
 Drake system.
 """
 
@@ -63,8 +63,8 @@ class AirField:
             constants: the laws' constants.
             strip: one of the K strips (all have its links and thickness).
             pressure_kpa: gauge supply pressure P (kPa).
-            porous: the material's porous flag (law 4).
-            redirect: True for G2 (law 5's redirected fraction).
+            porous: the material's porous flag (law 5).
+            redirect: True for G2 (law 6's redirected fraction).
             t_air_on_s: when the valve opens (s).
             duration_s: length of the random vibration sequence (s); beyond it, it repeats.
             seeds: the K strips' vibration seeds.
@@ -88,9 +88,6 @@ class AirField:
         """The laws' per-step constants (hoisted out of the step) and the vibration draws."""
         c, s0 = self._c, self._strip
         self._s_tab, self._G_tab = face_weight_table(c, s0.width_m)
-        Q = supply_flow_m3_per_s(pressure_kpa, c)
-        V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
-        self._J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * c.face_radius_m)
         n_vib = int(np.ceil(duration_s * c.vibration_rate_hz)) + 1
         # (n_vib, K, N): strip k's draws are those of a single lift with its seed
         self._xi = np.stack([np.random.default_rng(sd).standard_normal((n_vib, s0.num_links))
@@ -105,9 +102,9 @@ class AirField:
         self._spread = c.jet_spread_tan
         self._vib_rate = c.vibration_rate_hz
         self._i_turbulence = 1j * c.turbulence_intensity
-        # law 5's drag at full pressure = drag_factor * overlap / (b (R + d))
-        self._drag_factor = (self._jet_scale * self._J0 * c.face_radius_m * 0.5
-                             * c.drag_coefficient * s0.width_m)
+        # law 6's drag = J0(P) x drag_per_J0 x overlap / (b (R + d))
+        self._drag_per_J0 = self._jet_scale * c.face_radius_m * 0.5 * c.drag_coefficient \
+            * s0.width_m
         self._uncovered = c.uncovered_gap_m
         # law 4's rim: M angles phi_j = (j + 1/2) pi / M over the half circle (the strip is
         # uniform across its width, so the other half repeats them), at s_j = R cos phi_j
@@ -116,10 +113,10 @@ class AirField:
         self._rim_weight = c.rim_opening_weight
         # laws 2 and 6 at one pressure, memoised (``_laws_at``)
         self._law_P = float("nan")
-        self._law = (0.0, 0.0, 0.0)
+        self._law = (0.0, 0.0, 0.0, 0.0)
 
     def pressure_at(self, t: float) -> float:
-        """Supply pressure (kPa, gauge) at time t (law 7, and the optional release)."""
+        """Supply pressure (kPa, gauge) at time t (law 9, and the optional release)."""
         if t < self._t_on:
             return 0.0
         P = self._P * min(1.0, (t - self._t_on) / max(self._c.valve_ramp_s, 1e-9))
@@ -127,11 +124,17 @@ class AirField:
             P *= float(np.exp(-(t - self._release[0]) / self._release[1]))
         return P
 
-    def _laws_at(self, P: float) -> tuple[float, float, float]:
-        """(A, g*, the jet's momentum bound) of laws 2 and 6 at pressure P (kPa), memoised."""
+    def _laws_at(self, P: float) -> tuple[float, float, float, float]:
+        """(A, g*, the jet's momentum bound, its drag factor) of laws 2 and 6 at pressure P
+        (kPa, the supply's at this moment: the valve ramp and the release included), memoised.
+        The jet's momentum flux per unit rim length is J0 = rho Q V_R / (2 pi R), Q = Q(P)."""
         if self._law_P != P:
-            A, g_star = gap_law(P, self._c)
-            self._law = (A, g_star, jet_force_bound_N(P, self._c))
+            c = self._c
+            A, g_star = gap_law(P, c)
+            Q = supply_flow_m3_per_s(P, c)
+            V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
+            J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * c.face_radius_m)
+            self._law = (A, g_star, jet_force_bound_N(P, c), J0 * self._drag_per_J0)
             self._law_P = P
         return self._law
 
@@ -154,7 +157,7 @@ class AirField:
         P = self.pressure_at(t)
         if P <= 0.0:
             return None
-        A, g_star, jet_bound = self._laws_at(P)
+        A, g_star, jet_bound, drag = self._laws_at(P)
         xTc, zTc = x_T.conjugate()[:, None], z_T.conjugate()[:, None]
         # (s, z): the link centres along x_T and z_T; Re(a conj(b)) = a . b for x + i z
         rel = centres - p_STc[:, None]
@@ -167,7 +170,7 @@ class AirField:
             suction = self._suction(e, nodes, s, z, inside, x_T, z_T, p_STc, P, A, g_star)
         if self._jet_scale <= 0.0:
             return suction, np.zeros(s.shape, dtype=np.complex128)
-        return suction, self._jet(e, s, z, abs_s, zTc, x_T, P, t, jet_bound)
+        return suction, self._jet(e, s, z, abs_s, zTc, x_T, t, drag, jet_bound)
 
     def mean_exit_gap(self, nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
                       z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128]) -> FloatArray:
@@ -183,7 +186,7 @@ class AirField:
                  x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
                  p_STc: NDArray[np.complex128], P: float, A: float, g_star: float,
                  ) -> NDArray[np.complex128]:
-        """Laws 2-5 on the links inside the footprints: F(g) G(s) l_p Phi lambda along -z_T."""
+        """Laws 2-5 on the links inside the footprints: F(g) G(s) l_p lambda along -z_T."""
         kk, ii = inside.nonzero()
         G = np.interp(s[kk, ii], self._s_tab, self._G_tab)
         g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
@@ -199,10 +202,11 @@ class AirField:
         return -F * z_T[:, None]
 
     def _jet(self, e: NDArray[np.complex128], s: FloatArray, z: FloatArray, abs_s: FloatArray,
-             zTc: NDArray[np.complex128], x_T: NDArray[np.complex128], P: float, t: float,
+             zTc: NDArray[np.complex128], x_T: NDArray[np.complex128], t: float, C: float,
              jet_bound: float) -> NDArray[np.complex128]:
-        """Laws 6 and 8 on the links outside the footprints, each strip's total clipped to the
-        jet's momentum bound."""
+        """Laws 6 and 8 on the links outside the footprints (C: the drag factor at this
+        moment's pressure); the mean load on each strip from each rim's jet clipped to the
+        jet's momentum bound, the vibration scaled with it."""
         # the band at d = |s| - R past the rim spans z_T in [-spread d, h_e + spread d] (width
         # b, centred h_e / 2) and a link covers z +- half of z_T; links inside get none.
         d = abs_s - self._Rf
@@ -211,15 +215,16 @@ class AirField:
         top = self._exit_gap + spread_d
         # min(z + half, top) - max(z - half, -spread d)
         overlap = np.maximum(np.minimum(z + half, top) + np.minimum(half - z, spread_d), 0.0)
-        ramp = P / self._P  # momentum flux ~ Q^2 ~ P^2 below P (valve opening, release)
-        C = self._drag_factor * ramp * ramp
         # drag = C overlap / (b (R + d)), R + d = |s|, b = top + spread d
         drag_C = np.divide(overlap, (top + spread_d) * abs_s, out=np.zeros(s.shape),
                            where=d >= 0.0)
         mean = drag_C * np.sign(s) * (C * x_T[:, None])
-        total = np.abs(mean.sum(axis=1))
         bound = self._jet_scale * jet_bound
-        clip = np.where(total > bound, bound / np.maximum(total, 1e-300), 1.0)[:, None]
+        clip = np.ones(s.shape)
+        for side in (s > 0.0, s < 0.0):  # each rim's jet on its own
+            total = np.abs(np.where(side, mean, 0.0).sum(axis=1))
+            scale = np.where(total > bound, bound / np.maximum(total, 1e-300), 1.0)
+            clip = np.where(side, scale[:, None], clip)
         k = int(t * self._vib_rate) % self._xi.shape[0]
         # along the jet (+-x_T) and, the vibration, normal to the link (i e = (-sin, cos))
         return clip * (mean + drag_C * (C * self._i_turbulence) * self._xi[k] * e)

@@ -27,7 +27,7 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    with F = 0 at the levitation gap g* = V / A, a stable region g* < g < 1.5 g*, the peak at
    1.5 g* and the decaying tail ~ 1/g^2: the shape Li & Kagawa (2014) and the ASME 2019 work
    describe (repulsion ~ 1/h^3 at small gaps, a stable equilibrium, a peak, an unstable tail).
-   No constant beyond the nozzle and face geometry: g* = 0.13 mm and the peak 0.20 mm at the
+   No constant beyond the nozzle and face geometry: g* = 0.15 mm and the peak 0.22 mm at the
    calibrated flow (105 kPa), inside the 0.1-0.3 mm commercial grippers are quoted at. The
    anti-vibration grid holds the material ``grid_standoff_m`` (g_s) off the flow channel, so
    the flow gap is g = h + g_s with h the gap from the strip's surface to the grid face; a
@@ -35,12 +35,15 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    end rises once F(h) exceeds its weight and bending shear, then snaps onto the grid as the
    force grows: a lower pressure grips it from closer (the paper's observation).
 3. Distribution over the face: the local suction pressure of the radial flow is proportional
-   to (1/r^2 - 1/R^2) (Bernoulli with u = Q / (2 pi r g)), held at its r0 value inside r0.
+   to (1/r^2 - 1/R^2) (Bernoulli with u = Q / (2 pi r g)) over the annulus r0 ... R, the region
+   law 2 integrates; inside r0 the nozzle's jet meets the sheet (the supply's region) and
+   carries none.
    Integrated across the strip's width it gives a weight G(s) along the face axis x_T
    (normalised: its integral over the whole face is 1); a link whose centre is at s (|s| < R)
-   and whose length projects to l_p on x_T receives F(g_link) G(s) l_p Phi lambda along -z_T,
-   at its centre. The reaction (the same force, reversed) acts on the gripper body, so the
-   sensor sees the suction only through the strip's weight and contact, as on the real device.
+   and whose length projects to l_p on x_T receives F(g) G(s) l_p lambda along -z_T, at its
+   centre, with g its flow gap after law 4 and lambda law 5's factor. The reaction (the same
+   force, reversed) acts on the gripper body, so the sensor sees the suction only through the
+   strip's weight and contact, as on the real device.
 4. Depressurisation: with the nozzle fixing Q and one core pressure, the flow leaves each rim
    sector in proportion to its exit gap, so the suction over the face is that of a parallel
    sheet at the strip's MEAN exit gap around the rim, g_e = g_s + beta (1 / 2 pi)
@@ -60,18 +63,19 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    self-consistently (the leak lowers the deficit that drives it) the deficit falls by
    lambda = 2 / (1 + sqrt(1 + 4 Lambda0)), Lambda0 = K F0 / Q, F0 the leak-free suction on the
    strip at its CURRENT gaps (one value per gripper and step): a porous strip 5 mm off the face
-   leaks 36 x less than one on the grid.
+   leaks about 30 x less than one on the grid.
 6. G1's outflow. The flow leaves the rim at V_R = Q / (2 pi R h_e) as a plane wall jet along
    +-x_T, of momentum flux per unit rim length J0 = rho Q V_R / (2 pi R), decaying as
    J0 R / (R + d) with the distance d past the rim and spreading to the width
    b = h_e + 2 d tan(theta_j), centred h_e / 2 in front of the face (and so reaching behind the
    face plane by d tan(theta_j): a strip wrapping the rim meets it). A link outside the
    footprint intercepts the part of the jet its projection on z_T covers (overlap o, m); the
-   drag on it is C_d (J / b) / 2 * width * o along the jet. Momentum is conserved: the jet's
-   total load on one strip is clipped to what the half of the rim jet heading towards it can
-   give by being turned back, 2 mdot V_R / pi (``jet_force_bound_N``). G2's rounded rim turns
-   the fraction ``g2_redirected_fraction`` of its outflow away from the material (its jet, the
-   vibration and the flutter below are scaled by 1 - that fraction).
+   drag on it is C_d (J / b) / 2 * width * o along the jet, J0 taken at the supply's pressure of
+   the moment (valve ramp, release). Momentum is conserved: each rim's mean jet load on one strip
+   is clipped to what the half of the rim jet heading towards it can give by being turned back,
+   2 mdot V_R / pi (``jet_force_bound_N``), the vibration of law 8 scaled with it. G2's rounded
+   rim turns the fraction ``g2_redirected_fraction`` of its outflow away from the material (its
+   jet, the vibration and the flutter below are scaled by 1 - that fraction).
 7. Flutter: no law of its own. G1's random jet load (law 8) moves the strip where it leaves
    the face; where the strip is peeled open at the rim this modulates the exit gap, and law 4
    turns that into suction lost over the whole face; a strip sealed at the rim (T2) does not
@@ -152,15 +156,25 @@ class Calibration:
 
 
 CALIBRATION = Calibration(
-    flow_scale=2.3274, rim_opening_weight=0.4375,
-    flow_trials=((8.0, True), (1.0, False), (2.8284, True), (1.6818, False), (2.1810, False),
-                 (2.4837, True), (2.3274, True), (2.2530, False), (2.2899, False)),
-    rim_trials=((1.0, False), (0.0, True), (0.5, False), (0.25, True), (0.375, True),
-                (0.4375, True), (0.46875, False), (0.453125, False)))
+    flow_scale=1.9921, rim_opening_weight=0.2031,
+    flow_trials=((8.0, True), (1.0, False), (2.8284, True), (1.6818, False), (2.1810, True),
+                 (1.9152, False), (2.0438, False), (2.1113, True), (2.0773, True),
+                 (2.5966, True), (1.6618, False), (2.0773, True), (1.8580, False),
+                 (1.9646, False), (2.0201, True), (1.9921, True),
+                 (2.4902, True), (1.5937, False), (1.9921, True), (1.7818, False),
+                 (1.8841, False), (1.9374, False), (1.9646, False)),
+    rim_trials=((1.0, False), (0.0, True), (0.5, False), (0.25, False), (0.125, True),
+                (0.1875, True), (0.21875, True), (0.234375, True),
+                (1.0, False), (0.0, True), (0.5, False), (0.25, False), (0.125, True),
+                (0.1875, True), (0.21875, False), (0.203125, True),
+                (1.0, False), (0.0, True), (0.5, False), (0.25, False), (0.125, True),
+                (0.1875, True), (0.21875, False), (0.203125, True)))
 """The ONE place of the calibrated constants: the result of ``dexlift calibrate``
-(``cell.calibration.calibrate()``, the ``study`` scenario, kappa to 2 % in [1, 8], beta to 0.02
-in [0, 1]; 72 s), with its trials (value, lifted): method D lifts material 2 at 105 kPa from
-kappa = 2.33 on (Q = 80 L/min at 20 C), method A lifts it at 125 kPa up to beta = 0.44."""
+(``cell.calibration.calibrate()``: the ``study`` scenario, kappa to 2 % in [1, 8] with beta = 1,
+then beta to 0.02 in [0, 1], then both refitted in turn: kappa 2.077 -> 1.992 -> 1.992, beta
+0.234 -> 0.203 -> 0.203; 220 s), with its trials (value, lifted): method D lifts material 2 at
+105 kPa from kappa = 1.99 on (Q = 68 L/min at 20 C), method A lifts it at 125 kPa up to
+beta = 0.20."""
 
 
 def calibrated_constants(**estimates: float) -> PneumaticConstants:
@@ -262,11 +276,11 @@ def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
     y = np.linspace(-R, R, 801)
     S, Y = np.meshgrid(s, y, indexing="ij")
     r2 = np.maximum(S * S + Y * Y, r0 * r0)
-    p = np.where((S * S + Y * Y <= R * R) & (np.abs(Y) <= 0.5 * width_m), 1.0 / r2 - 1.0 / R**2,
-                 0.0)
+    annulus = (S * S + Y * Y <= R * R) & (r0 * r0 <= S * S + Y * Y)
+    p = np.where(annulus & (np.abs(Y) <= 0.5 * width_m), 1.0 / r2 - 1.0 / R**2, 0.0)
     G = np.asarray(np.trapezoid(p, y, axis=1), dtype=np.float64)
     # normalise by the full face's integral (a sheet covering all of it gets weight 1)
-    p_full = np.where(S * S + Y * Y <= R * R, 1.0 / r2 - 1.0 / R**2, 0.0)
+    p_full = np.where(annulus, 1.0 / r2 - 1.0 / R**2, 0.0)
     total = np.trapezoid(np.trapezoid(p_full, y, axis=1), s)
     return np.asarray(s, dtype=np.float64), np.maximum(G / total, 0.0)
 

@@ -14,7 +14,7 @@ pressure study):
   65 % RH, rho about 1.185 kg/m^3, gives about 9 % more litres for the same mass; not
   used.)
 - Air per lift (NL): the time integral of the normal flow at the supply pressure of each
-  moment, from the valve's opening (the air is off before it, and the valve ramp of law 7 is
+  moment, from the valve's opening (the air is off before it, and the valve ramp of law 9 is
   included) to the end of the hold, or to the last sample of a run stopped early after a drop.
   Sampled runs use the trapezoid rule over their samples (``t_s``, ``supply_kpa``).
 - Compression energy per lift (kJ): the ideal **isothermal** work, at T0, to compress the air
@@ -109,7 +109,7 @@ def air_used(t_s: ArrayLike, supply_kpa: ArrayLike, c: PneumaticConstants) -> Ai
 
 def nominal_lift_air(pressure_kpa: float, air_on_s: float, c: PneumaticConstants) -> AirUse:
     """The air of a lift at a set gauge pressure P (kPa) with the air on for ``air_on_s``
-    (valve opening to the end of the hold, s), without simulating it: law 7's linear valve
+    (valve opening to the end of the hold, s), without simulating it: law 9's linear valve
     ramp over ``c.valve_ramp_s`` (integrated numerically), then P held (exact). Non-finite
     P or duration: NaN."""
     if not (np.isfinite(pressure_kpa) and np.isfinite(air_on_s)):

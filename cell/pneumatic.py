@@ -82,8 +82,8 @@ class PneumaticGripper(LeafSystem):
             X_GTc: pose of the classic TCP (face centre; z out of the face, x towards A) in the
                 gripper body frame (the same for every gripper).
             pressure_kpa: gauge supply pressure P (kPa).
-            porous: the material's porous flag (law 4).
-            redirect: True for G2 (law 5's redirected fraction).
+            porous: the material's porous flag (law 5).
+            redirect: True for G2 (law 6's redirected fraction).
             t_air_on_s: when the valve opens (s).
             duration_s: length of the random vibration sequence (s); beyond it, it repeats.
             seed: vibration sequence seed, or the K strips' seeds (strip k's sequence is the
@@ -182,7 +182,7 @@ class PneumaticGripper(LeafSystem):
             self._calc_gripper_force)
 
     def pressure_at(self, t: float) -> float:
-        """Supply pressure (kPa, gauge) at time t (law 7, and the optional release)."""
+        """Supply pressure (kPa, gauge) at time t (law 9, and the optional release)."""
         return self._field.pressure_at(t)
 
     @property

@@ -1,10 +1,10 @@
 """A quasi-static estimate of the minimum supply pressure per method (analytic, milliseconds).
 
-It uses the simulation's own air-force laws (``cell.air_laws``, with the one calibrated
-``suction_scale``) and the catenary model (``planning.catenary``), and no simulation.
+It uses the simulation's own air-force laws (``cell.air_laws``, with the two calibrated
+constants) and the catenary model (``planning.catenary``), and no simulation.
 
 - Holding capacity. A strip resting on the grid over the whole face is pulled against it by
-  N(P) = F(h = 0; P) x porous factor (laws 2 and 4), and can carry a tangential load f N
+  N(P) = F(h = 0; P) x porous factor (laws 2 and 5), and can carry a tangential load f N
   (f: friction with the grid) and a normal (peeling) load up to N: a state of the lift holds
   if N - (normal load) - (tangential load) / f >= 0 (``state_margins_N``).
 - The loads at A, for A at height z1 and the face at angle alpha (0: face down, 90 deg: face

@@ -231,6 +231,19 @@ def _validate_settings(scenario: Scenario) -> None:
         _check_range(f"scenario {name}", getattr(getattr(scenario, group), field), (lo, hi), unit)
 
 
+AIR_CONSTANT_RANGES: dict[str, tuple[float, float, bool]] = {
+    "gamma": (1.0, 2.0, True),
+    "rim_opening_weight": (0.0, 1.0, False),
+    "g2_redirected_fraction": (0.0, 1.0, False),
+    "turbulence_intensity": (0.0, 10.0, False),
+    "permeance_ref_m_per_sPa": (0.0, 1.0, False),
+    "valve_ramp_s": (0.0, 10.0, False),
+    "nozzle_cd": (0.0, 1.0, True),
+}
+"""(low, high, low end open) of the air-law constants with a bound of their own; every other
+one must be a finite number above 0."""
+
+
 def validate(scenario: Scenario) -> Scenario:
     """Checks the values' ranges; returns the scenario."""
     for key, accepted in _CHOICES.items():
@@ -245,8 +258,14 @@ def validate(scenario: Scenario) -> Scenario:
         if key not in names:
             raise InputError(f"scenario air_constants.{key}", "one of the air-law constants "
                              + ", ".join(names), detail="unknown constant")
-        if not (math.isfinite(value) and value >= 0.0):
-            raise InputError(f"scenario air_constants.{key}", "a finite number >= 0", value)
+        lo, hi, lo_open = AIR_CONSTANT_RANGES.get(key, (0.0, math.inf, True))
+        if not (math.isfinite(value) and (lo < value if lo_open else lo <= value) and value <= hi):
+            raise InputError(f"scenario air_constants.{key}",
+                             f"a number in {'(' if lo_open else '['}{lo:g}, {hi:g}]", value)
+    c = scenario.air()
+    if not c.inner_radius_m < c.face_radius_m:
+        raise InputError("scenario air_constants.inner_radius_m",
+                         f"a radius below the face's ({c.face_radius_m:g} m)", c.inner_radius_m)
     length = scenario.strip_length_m
     if not (length == 0 or LENGTH_RANGE_M[0] <= length <= LENGTH_RANGE_M[1]):
         raise InputError("scenario strip_length_m", f"0 (the material's) or a length in "

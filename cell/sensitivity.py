@@ -2,8 +2,9 @@
 
 For each estimate of ``cell.air_laws.PneumaticConstants`` in ``ESTIMATES``, at -50 % and +50 %
 of its value: the calibration is redone with it (``cell.calibration.calibrate``: kappa from D
-on material 2 at 105 kPa, beta from A at 125 kPa), then methods A and D are searched on
-materials 1, 3 and 4 (``cell.pressure_study``, bisect, the same seeds as the nominal row),
+on material 2 at 105 kPa with the nominal beta, then beta from A at 125 kPa; one round, where
+the nominal calibration took three to settle: its second round moved kappa by 4 % and beta by
+0.03), then methods A and D are searched on materials 1, 3 and 4 (``cell.pressure_study``, bisect, the same seeds as the nominal row),
 and the row reports both constants, each P_min and A's excess over D. The question: does the
 trend (A above D on every material; the A-over-D rank) survive, and how far do the
 reductions move? Every variant is recorded in its scenario's ``air_constants``.
@@ -27,10 +28,11 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from dexlift.cell.air_laws import PneumaticConstants
+from dexlift.cell.air_laws import CALIBRATION, PneumaticConstants
 from dexlift.cell.calibration import calibrate, calibration_scenario
 from dexlift.cell.pressure_study import run_study, study_specs
 from dexlift.cell.scenario import Scenario
+from dexlift.planning.errors import NoResultError
 
 ESTIMATES = ("grid_standoff_m", "exit_gap_m", "uncovered_gap_m", "permeance_ref_m_per_sPa",
              "drag_coefficient", "turbulence_intensity", "g2_kept_fraction")
@@ -57,7 +59,8 @@ def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: 
     t0 = time.perf_counter()
     estimates = {} if name == "nominal" else estimate_value(name, factor)
     sc = scenario or calibration_scenario()
-    cal = calibrate(scenario=sc, estimates=estimates)
+    cal = calibrate(scenario=sc, estimates=estimates, rounds=1,
+                    beta_start=CALIBRATION.rim_opening_weight)
     air = {**estimates, "flow_scale": cal.flow_scale,
            "rim_opening_weight": cal.rim_opening_weight}
     study_sc = dataclasses.replace(sc, air_constants=air)
@@ -85,8 +88,11 @@ def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
     """The nominal row, then each estimate at each of ``FACTORS`` (module docstring)."""
     rows = []
     for name, factor in [("nominal", 1.0)] + [(e, f) for e in estimates for f in FACTORS]:
-        row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
-                          base_seed=base_seed)
+        try:
+            row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
+                              base_seed=base_seed)
+        except NoResultError as err:  # the calibration's bracket fails for this variant
+            row = {"estimate": name, "factor": factor, "error": str(err)}
         rows.append(row)
         if progress is not None:
             progress(row)

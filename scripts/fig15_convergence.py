@@ -27,6 +27,7 @@ from dexlift.cell.cell_sim import simulate_cell_lift
 from dexlift.cell.force_plots import fig15_force_profiles
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions
+from dexlift.cell.samples import SimulationDivergedError
 from dexlift.cell.scenario import load_scenario
 from dexlift.planning.materials import material
 from dexlift.planning.methods import METHODS
@@ -36,8 +37,7 @@ MATERIAL = 4
 
 def one(method: str, pressure_kpa: float, time_step_s: float, links: int) -> pd.DataFrame:
     sc = load_scenario(name="default").with_simulation(num_links=links)
-    sc = dataclasses.replace(sc, material=MATERIAL, plant_config=dataclasses.replace(
-        sc.plant_config, time_step=time_step_s))
+    sc = dataclasses.replace(sc, material=MATERIAL).with_plant_config(time_step=time_step_s)
     r = simulate_cell_lift(scenario=sc, material=material(MATERIAL), method=method,
                            pressure_kpa=pressure_kpa, options=LiftOptions(log_grip=True))
     return r.samples.assign(held_at_end=bool(r.summary["held"]))
@@ -62,6 +62,11 @@ def main() -> int:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links),
                                        jobs), strict=True))
+    failed = {job: r for job, r in runs.items() if isinstance(r, str)}
+    for reason in failed.values():
+        print(reason, file=sys.stderr)
+    if failed:
+        return 1
     rows = []
     for m in METHODS:
         a, b = stats(runs[(m, 0.002)]), stats(runs[(m, 0.001)])
@@ -92,9 +97,14 @@ def main() -> int:
     return 0
 
 
-def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int) -> pd.DataFrame:
+def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int,
+         ) -> pd.DataFrame | str:
+    """One run, or the one-line reason it stopped (a diverged run is reported, not drawn)."""
     method, dt = job
-    return one(method, pressures[method], dt, links)
+    try:
+        return one(method, pressures[method], dt, links)
+    except SimulationDivergedError as err:
+        return f"method {method} at {dt * 1e3:g} ms: {err}"
 
 
 if __name__ == "__main__":

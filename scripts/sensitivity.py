@@ -26,6 +26,9 @@ def main() -> int:
     args = ap.parse_args()
 
     def show(row: dict) -> None:
+        if "error" in row:
+            print(f"{row['estimate']} x{row['factor']:g}: {row['error']}", file=sys.stderr)
+            return
         cells = ", ".join(f"{k} {row[k]:.0f}" for k in row if k.startswith("A_over_D"))
         print(f"{row['estimate']} x{row['factor']:g}: kappa {row['flow_scale']:.3f}, beta "
               f"{row['rim_opening_weight']:.3f}; {cells}; rank {row['rank_1_3_4']} "

@@ -94,8 +94,7 @@ def test_leak_is_self_consistent_and_local():
 
 
 class _Flat:
-    """A strip's shape, seen by the AirField: N links of 5 mm from the free end (x < 0, on the
-    table side) to the gripped edge, lying on the grid face (z_T up to the face, towards -z)."""
+    """A strip's handles as the AirField reads them: N links of 5 mm, thickness, width."""
 
     def __init__(self, n: int = 40, ell: float = 5e-3, thickness: float = 0.5e-3) -> None:
         self.num_links, self.thickness_m, self.width_m = n, thickness, 0.05
@@ -142,6 +141,8 @@ def test_depressurisation_peel_and_slide():
     R = C.face_radius_m
     full, local, none = (C, PneumaticConstants(**{**C.__dict__, "rim_opening_weight": 1.0}),
                          PneumaticConstants(**{**C.__dict__, "rim_opening_weight": 0.0}))
+    # (names: ``full`` the calibrated share, ``local`` the whole mean opening, ``none`` the
+    # local-gap law)
     flat = {c.rim_opening_weight: _suction_total(c, edge_s=-R - 5e-3)
             for c in (full, local, none)}
     assert len({round(v, 12) for v in flat.values()}) == 1
@@ -191,3 +192,16 @@ def test_sealed_fraction_is_the_covered_segment_of_the_face(edge_over_R):
                           np.array([0j]), R)
     assert float(got[0]) == pytest.approx(expected, abs=0.02)
 
+
+
+@pytest.mark.parametrize("beta", [0.0, 0.4375, 1.0])
+def test_mean_exit_gap_of_a_half_uncovered_rim(beta):
+    """A strip flat on the grid from the face's centre to past the A rim leaves the far half of
+    the rim uncovered: g_e = g_s + beta x (half the rim at the uncovered gap, half at 0)."""
+    c = PneumaticConstants(**{**C.__dict__, "rim_opening_weight": beta})
+    strip = _Flat()
+    _, nodes, _ = _shape(strip, edge_s=0.0)
+    g_e = _field(strip, c).mean_exit_gap(nodes, np.array([1.0 + 0j]), np.array([-1j]),
+                                         np.array([0j]))
+    assert float(g_e[0]) == pytest.approx(c.grid_standoff_m + beta * 0.5 * c.uncovered_gap_m,
+                                          rel=1e-12)

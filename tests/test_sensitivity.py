@@ -44,5 +44,5 @@ def test_a_variant_is_recorded_in_its_scenario(tmp_path):
     back = load_scenario(filename=tmp_path / "r.csv.scenario.yaml")
     assert back.air_constants == sc.air_constants
     assert (back.air().grid_standoff_m, back.air().flow_scale) == (1.5e-3, 2.5)
-    with pytest.raises(InputError, match="air_constants.foo"):
+    with pytest.raises(InputError, match=r"air_constants\.foo"):
         load_scenario(name="study", text="{air_constants: {foo: 1.0}}")

@@ -35,6 +35,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="rim-opening weight bracket's high end (default 1)")
     p.add_argument("--abs-tol", type=ranged("abs_tol"), default=0.02,
                    help="rim-opening weight: stop when hi - lo <= this (default 0.02)")
+    p.add_argument("--beta-start", type=ranged("weight"), default=1.0,
+                   help="rim-opening weight of the first flow-scale fit (default 1)")
+    p.add_argument("--rounds", type=ranged("rounds"), default=3,
+                   help="refit the two in turn at most this many rounds (default 3)")
     add_scenario_arguments(p, default_name="study")
     p.add_argument("-o", "--output", type=Path, metavar="FILE",
                    help="also write the result and every trial as JSON")
@@ -52,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
                          args.beta_lo)
     scenario = scenario_from_args(args)
     cal = calibrate(scenario=scenario, flow_bracket=(args.lo, args.hi), rel_tol=args.rel_tol,
-                    rim_bracket=(args.beta_lo, args.beta_hi), abs_tol=args.abs_tol)
+                    rim_bracket=(args.beta_lo, args.beta_hi), abs_tol=args.abs_tol,
+                    rounds=args.rounds, beta_start=args.beta_start)
     for kappa, ok in cal.flow_trials:
         print(f"flow scale {kappa:.4f}: D {'lifts' if ok else 'fails'}", file=sys.stderr)
     for beta, ok in cal.rim_trials:

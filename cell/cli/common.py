@@ -130,6 +130,7 @@ RANGES: dict[str, NumberRange] = {
     "rel_tol": NumberRange(0.0, 1.0, lo_open=True),
     "abs_tol": NumberRange(0.0, 1.0, lo_open=True),
     "weight": NumberRange(0.0, 1.0),
+    "rounds": NumberRange(1, 10, integer=True),
 }
 """The one table of the command line's numeric flags and their accepted ranges (by argparse
 dest); ``ranged`` turns an entry into an argparse type, so a bad value exits 2 with one line

@@ -8,7 +8,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from dexlift.cell.cli.common import EXIT_OK, ranged
+from dexlift.cell.cli.common import EXIT_OK, RANGES, ranged
 from dexlift.cell.cli.progress import bar, simulated_time
 from dexlift.cell.cli.scenario_args import (
     add_material_arguments,
@@ -76,9 +76,18 @@ def method_pressures(text: str) -> dict[str, float]:
     """``--method-pressures``: four pressures (kPa) for methods A-D, each in the supply range."""
     parts = text.split(",")
     check = ranged("pressure")
+    accepted = ("four comma-separated pressures for A,B,C,D, each "
+                + RANGES["pressure"].describe())
     if len(parts) != len(METHODS):
-        raise argparse.ArgumentTypeError(f"four comma-separated pressures (A,B,C,D), got {text!r}")
-    return {m: float(check(p)) for m, p in zip(METHODS, parts, strict=True)}
+        raise argparse.ArgumentTypeError(f"expected {accepted}, got {text!r}")
+    out = {}
+    for m, p in zip(METHODS, parts, strict=True):
+        try:
+            out[m] = float(check(p))
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"method {m}: expected {accepted}, got {p!r}") from None
+    return out
 
 
 def run_one(scenario, method: str, html: Path | None = None, *, show_progress: bool = False):
