@@ -17,6 +17,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from scipy.optimize import brentq
 
 from dexlift.cell.air_laws import PneumaticConstants, flow_gap_force_N, gap_law
 from dexlift.cell.force_plots import STAGE_COLOURS
@@ -27,9 +28,13 @@ GRASP_GAP_M = 5e-3
 
 
 def air_law_figure(constants: PneumaticConstants, *,
-                   pressures_kpa: Sequence[float] = (60.0, 105.0, 185.0)) -> Figure:
+                   pressures_kpa: Sequence[float] = (60.0, 105.0, 185.0),
+                   end_weight_N: float | None = None) -> Figure:
     """Left: F (N) against the flow gap (mm), log-log, at each pressure; a strip on the grid
-    is in the tail, the stable region and peak lie inside the grid standoff.
+    is in the tail, the stable region and peak lie inside the grid standoff. With
+    ``end_weight_N`` (the weight of the strip's end that must rise, e.g. q (C + D)), the gap
+    from which each pressure draws it up (F = that weight): a lower pressure grips it from
+    closer, as the paper observes.
     Right: F / F_peak against g / g_peak, the literature's curve shape."""
     fig = Figure(figsize=(11.0, 4.2), layout="constrained")
     ax, ax_n = fig.subplots(1, 2)
@@ -44,10 +49,22 @@ def air_law_figure(constants: PneumaticConstants, *,
                 color=f"C{i}", ms=4)
         ax_n.plot(g / g_pk, F / float(flow_gap_force_N(g_pk, P, constants)), color=f"C{i}",
                   lw=3.0 - i, alpha=0.7, label=f"{P:g} kPa")
+    if end_weight_N is not None:
+        ax.axhline(end_weight_N, color="0.4", lw=0.8, ls=":")
+        ax.text(0.11, end_weight_N * 1.15, "weight of the end that must rise", fontsize=8,
+                color="0.3")
+        for i, P in enumerate(pressures_kpa):
+            _, g_star = gap_law(P, constants)
+            g_up = float(brentq(lambda g, P=P: float(flow_gap_force_N(g, P, constants))
+                                - end_weight_N, 1.5 * g_star, 1.0))
+            ax.plot([g_up * 1e3], [end_weight_N], "v", color=f"C{i}", ms=6)
+            ax.annotate(f"h = {(g_up - g_s) * 1e3:.1f} mm", (g_up * 1e3, end_weight_N),
+                        xytext=(-8, -14 - 10 * i), textcoords="offset points", fontsize=7,
+                        color=f"C{i}")
     for g_mark, text, ls in ((g_s, "strip on the grid (g = g_s)", "-"),
                              (g_s + GRASP_GAP_M, "grasp: 5 mm below the grid", "--")):
         ax.axvline(g_mark * 1e3, color="0.3", ls=ls, lw=1.0)
-        ax.text(g_mark * 1e3 * 1.04, 0.03, text, rotation=90, fontsize=8,
+        ax.text(g_mark * 1e3 * 1.04, 0.45, text, rotation=90, fontsize=8,
                 transform=ax.get_xaxis_transform())
     ax.set_xscale("log")
     ax.set_yscale("log")

@@ -58,10 +58,10 @@ def calibrate(*, scenario: Scenario | None = None, estimates: dict[str, float] |
               rounds: int = 3, beta_start: float = 1.0) -> Calibration:
     """Fits kappa, then beta, and again until neither moves (module docstring).
 
-    kappa is fitted with beta = ``beta_start`` first, then beta with that kappa; since beta also shapes the
-    grasp (the rising end's rim gaps), kappa is refitted with the new beta (bisection within a
-    factor 1.25 of the last value) and beta with the new kappa, until a round changes kappa by
-    at most ``rel_tol`` and beta by at most ``abs_tol`` (at most ``rounds`` rounds).
+    kappa is fitted with beta = ``beta_start`` first, then beta with that kappa; since beta also
+    shapes the grasp (the rising end's rim gaps), kappa is refitted with the new beta (bisection
+    within a factor 1.25 of the last value) and beta with the new kappa, until a round changes kappa
+    by at most ``rel_tol`` and beta by at most ``abs_tol`` (at most ``rounds`` rounds).
 
     Args:
         scenario: the simulation settings (default ``calibration_scenario()``); its

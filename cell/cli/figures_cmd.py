@@ -25,16 +25,26 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+def end_weight_N(m) -> float:
+    """q (C + D): the weight of a strip's end that the grasp must raise (the face's diameter
+    and the gripped edge's overhang, N)."""
+    from dexlift.planning.paths import GripperGeometry
+
+    g = GripperGeometry()
+    return float(m.q_N_per_m * (g.diameter_m + g.edge_offset_m))
+
+
 def run(args: argparse.Namespace) -> int:
     from dexlift.cell.air_laws import calibrated_constants
     from dexlift.cell.air_plots import air_law_figure
     from dexlift.planning.figures import fig4_vertical_lift, fig10_dexterous_paths
-    from dexlift.planning.materials import table1
+    from dexlift.planning.materials import material, table1
 
     figures = {
         "fig4_vertical_lift.png": fig4_vertical_lift(),
         "fig10_dexterous_paths.png": fig10_dexterous_paths(table1().values()),
-        "air_law_force_gap.png": air_law_figure(calibrated_constants()),
+        "air_law_force_gap.png": air_law_figure(calibrated_constants(),
+                                                end_weight_N=end_weight_N(material(2))),
     }
     for name, fig in figures.items():
         target = args.output_dir / name
