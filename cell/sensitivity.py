@@ -83,11 +83,13 @@ def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: 
 
 
 def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
-                      estimates: tuple[str, ...] = ESTIMATES,
-                      progress: Callable[[dict], None] | None = None) -> pd.DataFrame:
-    """The nominal row, then each estimate at each of ``FACTORS`` (module docstring)."""
+                      estimates: tuple[str, ...] = ESTIMATES, nominal: bool = True,
+                      progress: Callable[[pd.DataFrame], None] | None = None) -> pd.DataFrame:
+    """The nominal row (unless ``nominal`` is False), then each estimate at each of
+    ``FACTORS`` (module docstring); ``progress`` gets the table so far after each row."""
     rows = []
-    for name, factor in [("nominal", 1.0)] + [(e, f) for e in estimates for f in FACTORS]:
+    variants = [("nominal", 1.0)] if nominal else []
+    for name, factor in variants + [(e, f) for e in estimates for f in FACTORS]:
         try:
             row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
                               base_seed=base_seed)
@@ -95,5 +97,5 @@ def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
             row = {"estimate": name, "factor": factor, "error": str(err)}
         rows.append(row)
         if progress is not None:
-            progress(row)
+            progress(pd.DataFrame(rows))
     return pd.DataFrame(rows)

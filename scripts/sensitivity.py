@@ -22,11 +22,15 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--confirm", type=int, default=2, help="confirmations per search")
     ap.add_argument("--only", nargs="*", choices=ESTIMATES, default=list(ESTIMATES))
+    ap.add_argument("--no-nominal", action="store_true", help="leave out the nominal row")
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args()
 
-    def show(row: dict) -> None:
-        if "error" in row:
+    def show(table) -> None:
+        # the table so far, written after every row (a long run keeps what it has done)
+        write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+        row = table.iloc[-1].to_dict()
+        if isinstance(row.get("error"), str):
             print(f"{row['estimate']} x{row['factor']:g}: {row['error']}", file=sys.stderr)
             return
         cells = ", ".join(f"{k} {row[k]:.0f}" for k in row if k.startswith("A_over_D"))
@@ -36,7 +40,8 @@ def main() -> int:
 
     with make_executor(workers=args.workers, scheduler=None) as ex:
         table = sensitivity_table(executor=ex, confirm=args.confirm,
-                                  estimates=tuple(args.only), progress=show)
+                                  estimates=tuple(args.only), nominal=not args.no_nominal,
+                                  progress=show)
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
