@@ -1,14 +1,15 @@
 """Fig. 15 for material 4, each method at its own P_min, and the convergence of its peaks.
 
-    python scripts/fig15_convergence.py --pressures 140,135,130,125 [--links 50] [--workers 2]
+    python scripts/fig15_convergence.py --pressures 155,150,135,135 [--links 20] [--workers 2]
                                         [-o DIR]
 
 Runs methods A-D in the cell (the robot follows its verified plan) at the given pressures
 (kPa, A to D: each method's simulated P_min from the study), at the plant's time step of 2 ms
 and again at 1 ms, and prints per method the lift stage's peak |F| at the Nano17 at both steps
-and their ratio (the issue's goal: within 15 %), the grasp stage's mean and the hold's
-standard deviation. With -o, writes the 2 ms run's Fig. 15 and holding-margin pictures and
-the table there (``dexlift compare`` draws the same pictures for one time step).
+and their ratio (the issue's goal: within 15 %), the same after a DAQ low-pass filter
+(``LOWPASS_HZ``), the grasp stage's mean and the hold's standard deviation. With -o, writes
+the 2 ms run's Fig. 15 and holding-margin pictures and the table there (``dexlift compare``
+draws the same pictures for one time step).
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from concurrent.futures import ProcessPoolExecutor
 from functools import partial
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
+from scipy.signal import butter, lfilter
 
 from dexlift.cell.air_plots import holding_margin_figure
 from dexlift.cell.cell_sim import simulate_cell_lift
@@ -43,9 +46,26 @@ def one(method: str, pressure_kpa: float, time_step_s: float, links: int) -> pd.
     return r.samples.assign(held_at_end=bool(r.summary["held"]))
 
 
+LOWPASS_HZ = 10.0
+"""The DAQ low-pass filter applied to the peaks' second reading: a causal 2nd-order Butterworth
+at 10 Hz on each force component at the sample rate (an ESTIMATE of a force/torque logging
+pipeline: no filter setting of the paper's Nano17 pipeline is published; 10 Hz keeps the
+paper's Fig. 15 time scale, stages of seconds, and removes the step-size-dependent impacts)."""
+
+
+def lowpass_F(df: pd.DataFrame) -> np.ndarray:
+    """|F| after ``LOWPASS_HZ``'s filter on Fx, Fy, Fz (N)."""
+    fs = 1.0 / float(np.median(np.diff(df["t_s"].to_numpy())))
+    b, a = butter(2, LOWPASS_HZ / (0.5 * fs))
+    F = np.column_stack([lfilter(b, a, df[c].to_numpy()) for c in ("Fx_N", "Fy_N", "Fz_N")])
+    return np.linalg.norm(F, axis=1)
+
+
 def stats(df: pd.DataFrame) -> dict:
     lift, hold, grasp = (df[df.stage == s] for s in ("lift", "hold", "grasp"))
+    filtered = lowpass_F(df)[(df.stage == "lift").to_numpy()]
     return {"held": bool(df["held_at_end"].iloc[0]), "peak_lift_N": float(lift.F_N.max()),
+            "peak_lift_filtered_N": float(filtered.max()),
             "grasp_mean_N": float(grasp.F_N[grasp.t_s > grasp.t_s.max() - 0.5].mean()),
             "hold_std_N": float(hold.F_N.std())}
 
@@ -53,7 +73,7 @@ def stats(df: pd.DataFrame) -> dict:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pressures", required=True, help="A,B,C,D in kPa")
-    ap.add_argument("--links", type=int, default=50)
+    ap.add_argument("--links", type=int, default=20, help="strip links (default 20, as the study)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("-o", "--output-dir", type=Path)
     args = ap.parse_args()
@@ -74,6 +94,9 @@ def main() -> int:
                      "held_1ms": b["held"], "peak_lift_2ms_N": a["peak_lift_N"],
                      "peak_lift_1ms_N": b["peak_lift_N"],
                      "peak_ratio_2ms_over_1ms": a["peak_lift_N"] / b["peak_lift_N"],
+                     "peak_filtered_2ms_N": a["peak_lift_filtered_N"],
+                     "peak_filtered_1ms_N": b["peak_lift_filtered_N"],
+                     "filtered_ratio": a["peak_lift_filtered_N"] / b["peak_lift_filtered_N"],
                      "grasp_mean_2ms_N": a["grasp_mean_N"], "hold_std_2ms_N": a["hold_std_N"],
                      "hold_std_1ms_N": b["hold_std_N"]})
     table = pd.DataFrame(rows)
