@@ -156,7 +156,7 @@ class Calibration:
 
 
 CALIBRATION = Calibration(
-    flow_scale=1.9921, rim_opening_weight=0.2031,
+    flow_scale=1.9921495888066776, rim_opening_weight=0.203125,
     flow_trials=((8.0, True), (1.0, False), (2.8284, True), (1.6818, False), (2.1810, True),
                  (1.9152, False), (2.0438, False), (2.1113, True), (2.0773, True),
                  (2.5966, True), (1.6618, False), (2.0773, True), (1.8580, False),
@@ -174,7 +174,9 @@ CALIBRATION = Calibration(
 then beta to 0.02 in [0, 1], then both refitted in turn: kappa 2.077 -> 1.992 -> 1.992, beta
 0.234 -> 0.203 -> 0.203; 220 s), with its trials (value, lifted): method D lifts material 2 at
 105 kPa from kappa = 1.99 on (Q = 68 L/min at 20 C), method A lifts it at 125 kPa up to
-beta = 0.20."""
+beta = 0.20. Stored as found, unrounded: A's threshold is that sharp (rounded to 1.9921 and
+0.2031, A fails at 125 kPa on the calibration's seed; the shipped study was run with those
+rounded values, docs/results.md)."""
 
 
 def calibrated_constants(**estimates: float) -> PneumaticConstants:

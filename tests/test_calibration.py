@@ -43,10 +43,10 @@ def test_calibrate_command_brackets_the_stored_constants(tmp_path):
     constants are where the command finds the thresholds."""
     out = tmp_path / "cal.json"
     r = subprocess.run([sys.executable, "-m", "dexlift.cell.cli.main", "calibrate",
-                        "--lo", f"{0.97 * KAPPA:.4f}", "--hi", f"{KAPPA:.4f}",
-                        "--rel-tol", "0.5", "--beta-lo", f"{BETA:.4f}",
+                        "--lo", repr(0.97 * KAPPA), "--hi", repr(KAPPA),
+                        "--rel-tol", "0.5", "--beta-lo", repr(BETA),
                         "--beta-hi", f"{BETA + 0.04:.4f}", "--abs-tol", "0.5", "--rounds", "1",
-                        "--beta-start", f"{BETA:.4f}",
+                        "--beta-start", repr(BETA),
                         "-o", str(out)],
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr

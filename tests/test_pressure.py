@@ -153,7 +153,11 @@ def test_a_diverged_trial_stops_the_search_naming_it():
             raise SimulationDivergedError("non-finite state")
         return False
 
-    with pytest.raises(SimulationDivergedError, match=r"material 2, method D at 65 kPa \(seed 0\)"):
+    # the paper's protocol steps up from P0 by 5 kPa: the first pressure above 60 diverges
+    p0 = static_hold_pressure_kpa(material(2))
+    first = p0 + STEP_KPA * max(1, math.floor((60 - p0) / STEP_KPA) + 1)
+    with pytest.raises(SimulationDivergedError,
+                       match=rf"material 2, method D at {first:g} kPa \(seed 0\)"):
         search_task(load_scenario(), SearchSpec(2, "D", "paper", 10),
                     TrialModel(diverging, quasi_static_hold))
 
