@@ -28,9 +28,11 @@ demo: $(STAMP)
 	@echo
 	@echo "plans (ROS JointTrajectory JSON, CSV, replay): $(OUT)/plan_T1_material4.* $(OUT)/plan_T2_material4.*"
 	@echo "force profiles (Fig. 15 style):               $(OUT)/compare_material4/fig15_forces.png"
+	@echo "holding margin along the lift:                $(OUT)/compare_material4/holding_margin.png"
 	@echo "force table:                                  $(OUT)/compare_material4/forces.csv"
 	@echo "runs A-D and their replays:                   $(OUT)/compare_material4/run_method_*.csv, replay_method_*.html"
 	@echo "paper figures:                                $(OUT)/fig4_vertical_lift.png $(OUT)/fig10_dexterous_paths.png"
+	@echo "the air law's force against gap:              $(OUT)/air_law_force_gap.png"
 
 ## The default suite (2 workers; slow studies excluded).
 test: $(STAMP)
