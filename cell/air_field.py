@@ -21,7 +21,7 @@ from dexlift.cell.air_laws import (
     gap_law,
     jet_force_bound_N,
     leak_factor,
-    supply_flow_m3_per_s,
+    rim_momentum_flux_N,
 )
 from dexlift.cell.strip import Strip
 
@@ -131,9 +131,8 @@ class AirField:
         if self._law_P != P:
             c = self._c
             A, g_star = gap_law(P, c)
-            Q = supply_flow_m3_per_s(P, c)
-            V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
-            J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * c.face_radius_m)
+            flux = rim_momentum_flux_N(P, c)
+            J0 = flux / (2.0 * np.pi * c.face_radius_m)
             self._law = (A, g_star, jet_force_bound_N(P, c), J0 * self._drag_per_J0)
             self._law_P = P
         return self._law

@@ -262,12 +262,18 @@ def porous_factor(pressure_kpa: float, thickness_m: float, porous: bool,
     return float(leak_factor(F0, pressure_kpa, thickness_m, c))
 
 
+def rim_momentum_flux_N(pressure_kpa: float, c: PneumaticConstants) -> float:
+    """mdot V_R of law 6, N: the momentum the outflow carries out of the rim, the flow leaving
+    at V_R = Q / (2 pi R h_e)."""
+    Q = supply_flow_m3_per_s(pressure_kpa, c)
+    V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
+    return float(c.rho_air_kg_per_m3 * Q * V_R)
+
+
 def jet_force_bound_N(pressure_kpa: float, c: PneumaticConstants) -> float:
     """Law 6's momentum bound, N: the half of the rim jet heading towards the strip, turned
     right back, 2 mdot V_R / pi."""
-    Q = supply_flow_m3_per_s(pressure_kpa, c)
-    V_R = Q / (2.0 * np.pi * c.face_radius_m * c.exit_gap_m)
-    return float(2.0 * c.rho_air_kg_per_m3 * Q * V_R / np.pi)
+    return 2.0 * rim_momentum_flux_N(pressure_kpa, c) / np.pi
 
 
 def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
@@ -298,6 +304,7 @@ __all__ = [
     "jet_force_bound_N",
     "leak_factor",
     "porous_factor",
+    "rim_momentum_flux_N",
     "suction_force_N",
     "supply_flow_m3_per_s",
 ]

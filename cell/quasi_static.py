@@ -48,8 +48,8 @@ from dexlift.cell.air_laws import (
     PneumaticConstants,
     calibrated_constants,
     porous_factor,
+    rim_momentum_flux_N,
     suction_force_N,
-    supply_flow_m3_per_s,
 )
 from dexlift.cell.lift_paths import cell_gripper
 from dexlift.planning import catenary
@@ -80,10 +80,7 @@ def jet_drag_N(pressure_kpa: float, material: Material, redirects_outflow: bool,
     """D_jet: the rim jet's drag on the strip next to the rim (N); G2 (``redirects_outflow``)
     sends most of it away."""
     c = _constants(constants)
-    Q = supply_flow_m3_per_s(pressure_kpa, c)
-    R = c.face_radius_m
-    V_R = Q / (2.0 * np.pi * R * c.exit_gap_m)
-    J0 = c.rho_air_kg_per_m3 * Q * V_R / (2.0 * np.pi * R)
+    J0 = rim_momentum_flux_N(pressure_kpa, c) / (2.0 * np.pi * c.face_radius_m)
     drag = c.drag_coefficient * 0.5 * J0 * material.width_m
     return drag * (1.0 - c.g2_redirected_fraction if redirects_outflow else 1.0)
 
