@@ -2,6 +2,7 @@
 
     python scripts/fig15_convergence.py --pressures 155,150,135,135 [--links 20]
                                         [--steps 0.001,0.0005] [--workers 2] [-o DIR]
+                                        [--cell-pmin]
 
 Runs methods A-D in the cell (the robot follows its verified plan) at the given pressures
 (kPa, A to D: each method's simulated P_min from the study), at the plant time step ``--steps``'
@@ -11,12 +12,21 @@ within 15 %), the same after a DAQ low-pass filter (``LOWPASS_HZ``), the grasp s
 and the hold's standard deviation. With -o, writes the coarse step's Fig. 15 and
 holding-margin pictures and the table there (``dexlift compare`` draws the same pictures for
 one time step).
+
+With ``--cell-pmin`` each method runs instead at its own P_min *in the cell*: the least
+pressure on the 5 kPa grid at which the cell's lift (the nominal placement, seed 0, no
+placement noise) holds the strip at both time steps, searched from ``--pressures`` (up while
+it fails, down while it holds, at most ``MAX_PROBES`` probes; assuming, as the study's bisect
+does, that holding is monotone in the pressure). The planar study's P_min and the cell's differ
+by the robot's dynamics, the judge's rate (50 Hz in the study, the sensor's 500 Hz in the
+cell) and the placement noise; the probes are written to ``cell_pmin_probes.csv``.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
@@ -80,6 +90,9 @@ def main() -> int:
                     help="coarse,fine plant time steps (s), default 0.002,0.001")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("-o", "--output-dir", type=Path)
+    ap.add_argument("--cell-pmin", action="store_true",
+                    help="run each method at its own P_min in the cell, searched from "
+                         "--pressures on the 5 kPa grid (module docstring)")
     args = ap.parse_args()
     try:
         pressures = method_pressures(args.pressures)  # as `dexlift compare --method-pressures`
@@ -94,10 +107,14 @@ def main() -> int:
         print(f"--steps: expected coarse,fine (s) with 0 < fine < coarse <= 0.01, got "
               f"{args.steps!r}", file=sys.stderr)
         return 2
-    jobs = [(m, dt) for dt in (coarse, fine) for m in METHODS]
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links),
-                                       jobs), strict=True))
+    if args.cell_pmin:
+        runs, pressures, probes = _searched_runs(pressures, (coarse, fine), args)
+    else:
+        jobs = [(m, dt) for dt in (coarse, fine) for m in METHODS]
+        with ProcessPoolExecutor(max_workers=args.workers) as pool:
+            runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links),
+                                           jobs), strict=True))
+        probes = []
     failed = {job: r for job, r in runs.items() if isinstance(r, str)}
     for reason in failed.values():
         print(reason, file=sys.stderr)
@@ -132,6 +149,9 @@ def main() -> int:
                     two, friction=mat.f_gripper,
                     title=f"Holding margin, material {MATERIAL}, {at}, {step}"))):
             write_with(out / name, partial(fig.savefig, dpi=120, format="png"))
+        if probes:
+            write_with(out / "cell_pmin_probes.csv",
+                       partial(pd.DataFrame(probes).to_csv, index=False))
         write_with(out / "fig15_convergence.csv",
                    lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
         for (m, dt), df in runs.items():
@@ -149,6 +169,73 @@ def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int,
         return one(method, pressures[method], dt, links)
     except SimulationDivergedError as err:
         return f"method {method} at {dt * 1e3:g} ms: {err}"
+
+
+def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
+                   ) -> tuple[dict, dict[str, float], list[dict]]:
+    """``--cell-pmin``: each method's search (one per worker), its runs at its P_min per time
+    step, the P_mins and the probes."""
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        found = dict(zip(METHODS, pool.map(
+            partial(_cell_pmin, steps=steps, links=args.links),
+            METHODS, [start[m] for m in METHODS]), strict=True))
+    runs, pressures, probes = {}, {}, []
+    for m, (p, at_p, log) in found.items():
+        pressures[m] = p
+        runs.update({(m, dt): df for dt, df in at_p.items()})
+        probes += [{"method": m, **row} for row in log]
+    print(pd.DataFrame(probes).to_string(index=False), file=sys.stderr)
+    return runs, pressures, probes
+
+
+MAX_PROBES = 8
+"""``--cell-pmin``: the most pressures one method's search probes."""
+
+
+def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], links: int,
+               ) -> tuple[float, dict[float, pd.DataFrame | str], list[dict]]:
+    """``--cell-pmin``'s search for one method: (its P_min in the cell, the runs at P_min per
+    time step, the probes). A probe holds if the lift holds at the coarse step and then at the
+    fine one (a probe that fails at the coarse step is not run at the fine one); a diverged
+    run is a failed probe. If no probe holds within ``MAX_PROBES``, the
+    highest probe's runs are returned (and reported as not held)."""
+    log: list[dict] = []
+    cache: dict[float, dict[float, pd.DataFrame | str]] = {}
+
+    def holds(p: float) -> bool:
+        runs: dict[float, pd.DataFrame | str] = {}
+        ok = True
+        for dt in steps:
+            r = _run((method, dt), pressures={method: p}, links=links)
+            runs[dt] = r
+            ok = not isinstance(r, str) and bool(r["held_at_end"].iloc[0])
+            if not ok:
+                break
+        cache[p] = runs
+        log.append({"pressure_kpa": p, **{f"held_{dt * 1e3:g}ms": (
+            not isinstance(r, str) and bool(r["held_at_end"].iloc[0])) for dt, r in runs.items()}})
+        return ok
+
+    step = 5.0
+    p = start_kpa
+    if holds(p):
+        best = p
+        while len(log) < MAX_PROBES and p - step > 0.0 and holds(p - step):
+            p -= step
+            best = p
+    else:
+        best = math.nan
+        while len(log) < MAX_PROBES:
+            p += step
+            if holds(p):
+                best = p
+                break
+        if math.isnan(best):
+            best = p
+            for dt in steps:  # the highest probe, at both steps, for the table
+                if dt not in cache[p]:
+                    cache[p][dt] = _run((method, dt), pressures={method: p}, links=links)
+    return best, cache[best], log
 
 
 if __name__ == "__main__":
