@@ -27,6 +27,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 from pydrake.systems.framework import DiagramBuilder
 
 from dexlift.cell.carriers import PlanarCarrier
@@ -36,7 +37,7 @@ from dexlift.cell.pneumatic import PneumaticConstants
 from dexlift.cell.rig import COPY_SPACING_M, build_table_rigs, placement_X_WS
 from dexlift.cell.samples import logged, rig_states, state_table
 from dexlift.cell.scenario import Scenario
-from dexlift.cell.schedule import StageTimes
+from dexlift.cell.schedule import StageTimes, TcpSchedule
 from dexlift.planning.materials import Material
 from dexlift.planning.methods import method as method_of
 from dexlift.planning.paths import LiftPath
@@ -47,7 +48,8 @@ class BatchOutcome:
     """One copy's outcome: ``held`` at the end (never lost after the lift began), ``grasped``
     (held at some sample of the grasp stage), ``t_drop_s`` (the first sample after the lift
     began at which it was not held; None if none), ``lost_in`` ("grasp", "lift", "hold" or
-    "" if held; ``cell.judge.lost_stage``), the sample times and the free end's x_S there."""
+    "" if held; ``cell.judge.lost_stage``), the sample times, the free end's x_S there and the
+    judge's whole table."""
 
     held: bool
     grasped: bool
@@ -55,12 +57,18 @@ class BatchOutcome:
     lost_in: str
     t_s: np.ndarray | None = None
     free_end_x_m: np.ndarray | None = None
+    samples: pd.DataFrame | None = None
+    """The judge's table at the samples (``cell.samples.state_table``: held, sealed_fraction,
+    ...)."""
+    schedule: TcpSchedule | None = None
+    """The lift's stage times (every copy's)."""
 
 
 def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
                         seeds: Sequence[int], paths: Sequence[LiftPath],
                         scenario: Scenario | None = None,
-                        constants: PneumaticConstants | None = None) -> list[BatchOutcome]:
+                        constants: PneumaticConstants | None = None,
+                        stop_when_dropped: bool = True) -> list[BatchOutcome]:
     """Simulates K = len(seeds) lifts on planar carriers in one plant (module docstring).
 
     Args:
@@ -70,6 +78,8 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
         seeds: each copy's vibration seed.
         paths: each copy's TCP path in its strip's frame S; all must have the same timing
             (shifted copies of one path do).
+        stop_when_dropped: end the batch once every copy has lost its strip (the default);
+            False runs the whole schedule.
 
     Returns:
         One ``BatchOutcome`` per copy, in order.
@@ -102,7 +112,7 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
     run = run_rigs(builder, plant, scene_graph, rigs, motions, RunRequest(
         material_porous=material.porous, method=m,
         supply=AirSupply(pressure_kpa=pressure_kpa, seeds=list(seeds), constants=constants),
-        sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=True))
+        sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=stop_when_dropped))
     t, X = logged(run.state_log.FindLog(run.root), run.period_s)
     schedule = motions[0].schedule
     out = []
@@ -112,7 +122,8 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
         out.append(BatchOutcome(held=summary["held"], grasped=summary["grasped"],
                                 t_drop_s=summary["t_drop_s"],
                                 lost_in=lost_stage(summary, schedule), t_s=t,
-                                free_end_x_m=judged["free_end_x_m"].to_numpy()))
+                                free_end_x_m=judged["free_end_x_m"].to_numpy(), samples=judged,
+                                schedule=schedule))
     return out
 
 
