@@ -415,3 +415,29 @@ def test_bisect_with_p0_at_the_top_of_the_range_finds_nothing():
     bisect = search_task(scenario, SearchSpec(2, "D", "bisect", 10),
                          TrialModel(trial, hold, None, trial_p0))
     assert paper.p_min_kpa == bisect.p_min_kpa == math.inf
+
+
+def test_batch_runs_the_whole_schedule_when_asked():
+    """Every copy lost in the grasp (20 kPa): the default batch stops at the drop check, with
+    ``stop_when_dropped=False`` it runs to the schedule's end; both return the judge's table and
+    schedule, and the table's verdicts are the outcome's (lost: no sample held after the lift
+    began)."""
+    from dexlift.cell.lift_batch import simulate_lift_batch
+    from dexlift.cell.study_trials import nominal_path, placement_noise
+
+    scenario = load_scenario(name="study").with_simulation(num_links=12, hold_s=0.5,
+                                                           grasp_s=0.8)
+    seeds = [1, 2]
+    paths = [nominal_path(scenario, 2, "D", placement_noise(s)[0]) for s in seeds]
+    common = dict(material=material(2), method="D", pressure_kpa=20.0, scenario=scenario,
+                  seeds=seeds, paths=paths)
+    short = simulate_lift_batch(**common)
+    whole = simulate_lift_batch(stop_when_dropped=False, **common)
+    for s, w in zip(short, whole, strict=True):
+        assert not s.held and not w.held and w.lost_in == s.lost_in == "grasp"
+        assert w.schedule is not None and w.samples is not None and s.samples is not None
+        t_end = w.schedule.t_end_s
+        assert w.samples["t_s"].iloc[-1] == pytest.approx(t_end, abs=0.05)
+        assert s.samples["t_s"].iloc[-1] < w.schedule.t_lift_start_s + 1.0 < t_end
+        after = w.samples["t_s"] >= w.schedule.t_lift_start_s
+        assert not w.samples["held"][after].any()

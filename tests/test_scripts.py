@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
@@ -27,9 +28,53 @@ def test_every_script_has_help(name):
     ("fig15_convergence.py", ["--pressures", "1,2"], "--pressures"),
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--steps", "0.001"], "--steps"),
     ("bench_batch.py", ["--sizes", "0"], "--sizes"),
+    ("judge_rate.py", ["--rate-hz", "70"], "--rate-hz"),
+    ("judge_rate.py", ["--materials", "5"], "--materials"),
+    ("judge_rate.py", ["--methods", "AE"], "--methods"),
+    ("judge_rate.py", ["--results", "/nonexistent/results.csv"], "--results"),
 ])
 def test_bad_flags_one_line_exit_2(script, args, flag):
     r = run(str(SCRIPTS / script), *args)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and flag in lines[0] and "Traceback" not in r.stderr
+
+
+def _judge_rate():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("judge_rate", SCRIPTS / "judge_rate.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_judge_rate_longest_unsealed_spell_counts_samples_after_the_lift():
+    jr = _judge_rate()
+    t = np.arange(10) * 0.002
+    held = np.array([0, 0, 0, 1, 0, 0, 1, 0, 1, 1], dtype=bool)  # before t = 0.004: ignored
+    assert jr.longest_unsealed_s(t, held, 0.004, 0.002) == pytest.approx(0.004)
+    assert jr.longest_unsealed_s(t, np.ones(10, dtype=bool), 0.0, 0.002) == 0.0
+
+
+def test_judge_rate_slow_judge_misses_a_dip_between_its_samples():
+    """A one-sample dip at 500 Hz between two 50 Hz samples loses the strip only for the fast
+    judge: the rule's verdict depends on the rate (what the script measures)."""
+    import pandas as pd
+
+    from dexlift.cell.judge import lost_stage, summarise
+    from dexlift.cell.schedule import TcpSchedule
+
+    jr = _judge_rate()
+    sched = TcpSchedule(t_s=np.array([0.0, 3.2]), x_S_m=np.zeros(2), z_S_m=np.zeros(2),
+                        alpha_rad=np.zeros(2), tcp="classic", t_air_on_s=0.2,
+                        t_lift_start_s=1.2, t_lift_end_s=2.2, t_end_s=3.2)
+    t = np.arange(0.0, sched.t_end_s + 1e-9, 0.002)
+    held = t >= sched.t_air_on_s + 0.1
+    k_dip = int(np.searchsorted(t, sched.t_lift_start_s + 0.5)) + 1  # not a multiple of 20 ms
+    assert k_dip % 10
+    held[k_dip] = False
+    df = pd.DataFrame({"t_s": t, "held": held, "free_end_x_m": np.zeros_like(t)})
+    fast = summarise(df, sched)
+    assert not fast["held"] and lost_stage(fast, sched) == "lift"
+    assert jr.judged_at(df, sched, 10) == (True, "")
