@@ -1,6 +1,7 @@
 """The scripted runs start: every script's --help, and the new flags' bad input (one line,
 exit 2, before anything runs)."""
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -29,6 +30,9 @@ def test_every_script_has_help(name):
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--steps", "0.001"], "--steps"),
     ("bench_batch.py", ["--sizes", "0"], "--sizes"),
     ("judge_rate.py", ["--rate-hz", "70"], "--rate-hz"),
+    ("placement_sensitivity.py", ["--dx-mm", "-20"], "--dx-mm"),
+    ("placement_sensitivity.py", ["--materials", "0"], "--materials"),
+    ("placement_sensitivity.py", ["--methods", "X"], "--methods"),
     ("judge_rate.py", ["--materials", "5"], "--materials"),
     ("judge_rate.py", ["--methods", "AE"], "--methods"),
     ("judge_rate.py", ["--results", "/nonexistent/results.csv"], "--results"),
@@ -41,12 +45,7 @@ def test_bad_flags_one_line_exit_2(script, args, flag):
 
 
 def _judge_rate():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("judge_rate", SCRIPTS / "judge_rate.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return _script("judge_rate")
 
 
 def test_judge_rate_longest_unsealed_spell_counts_samples_after_the_lift():
@@ -78,3 +77,29 @@ def test_judge_rate_slow_judge_misses_a_dip_between_its_samples():
     fast = summarise(df, sched)
     assert not fast["held"] and lost_stage(fast, sched) == "lift"
     assert jr.judged_at(df, sched, 10) == (True, "")
+
+
+def _script(name: str):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("threshold", [3.0, 5.0, 7.0, 52.0, 100.0, 240.0, 598.0, 600.0, 601.0])
+@pytest.mark.parametrize("start", [5.0, 60.0, 300.0, 600.0])
+def test_placement_threshold_search_finds_the_grid_threshold(threshold, start):
+    """Against a monotone oracle: the least 5 kPa grid pressure at or above the threshold (inf
+    above 600 kPa), from any start, each pressure probed at most once."""
+    ps = _script("placement_sensitivity")
+    probed: list[float] = []
+
+    def held(p):
+        probed.append(p)
+        return p >= threshold
+
+    expected = 5.0 * max(1, math.ceil(threshold / 5.0)) if threshold <= 600.0 else math.inf
+    assert ps.least_holding_kpa(held, start) == expected
+    assert len(probed) == len(set(probed))

@@ -1,0 +1,193 @@
+"""How each method's threshold pressure depends on where the strip lies along its length.
+
+    python scripts/placement_sensitivity.py [--materials 3,4] [--methods AD]
+                                            [--dx-mm -4,-3,-2,-1,0,2,4] [--seed 0]
+                                            [--start results.csv] [--workers 2] [-o DIR]
+
+The pressure study's trials differ by a seeded placement noise (``cell.study_trials``: the
+strip lies dx further along x_S than the planned path assumes, dx ~ N(0, 2 mm), an ESTIMATE);
+a search's P_min is the largest of its 11 trials' thresholds, so the trials with the largest
+|dx| can set it. This script isolates that: for each material, method and dx it finds the
+least pressure on the 5 kPa grid at which one planar trial (the study's scenario, vibration
+seed ``--seed``, the strip shifted by dx and nothing else) holds the strip, assuming, as the
+study's bisect does, that holding is monotone in the pressure. A strip shifted by dx < 0
+(towards -x_S, its free end's side) has its gripped edge |dx| nearer the face: C, the edge's
+overhang beyond the face (5 mm), becomes C + dx, and the lifted length L grows by |dx|; dx > 0
+the reverse.
+
+Writes ``placement_thresholds.csv`` (material, method, dx_mm, C_mm, threshold_kpa, probes)
+and ``placement_thresholds.png`` (threshold against dx, a panel per material) into ``-o``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
+from pathlib import Path
+
+import pandas as pd
+
+from dexlift.cell.io import write_with
+from dexlift.cell.lift_sim import LiftOptions, simulate_lift
+from dexlift.cell.scenario import load_scenario
+from dexlift.cell.study_trials import MAX_PRESSURE_KPA, STEP_KPA, nominal_path, outcome
+
+DEFAULT_START_KPA = 100.0
+"""Where a search starts when ``--start`` gives no P_min for its material and method."""
+
+
+def least_holding_kpa(held: Callable[[float], bool], start_kpa: float, *,
+                      step_kpa: float = STEP_KPA, max_kpa: float = MAX_PRESSURE_KPA) -> float:
+    """The least pressure on the ``step_kpa`` grid at which ``held`` is true, searched from
+    ``start_kpa`` by doubling steps (down while it holds, up while it fails) and bisection,
+    assuming ``held`` is monotone; inf if it fails up to ``max_kpa``."""
+    k = max(1, round(start_kpa / step_kpa))
+    k_max = math.floor(max_kpa / step_kpa + 1e-9)
+    k = min(k, k_max)
+    if held(k * step_kpa):
+        hi, lo, jump = k, 0, 1
+        while hi - jump >= 1:
+            if not held((hi - jump) * step_kpa):
+                lo = hi - jump
+                break
+            hi -= jump
+            jump *= 2
+    else:
+        lo, jump = k, 1
+        while True:
+            if lo == k_max:
+                return math.inf
+            cand = min(lo + jump, k_max)
+            if held(cand * step_kpa):
+                hi = cand
+                break
+            lo, jump = cand, jump * 2
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if held(mid * step_kpa):
+            hi = mid
+        else:
+            lo = mid
+    return hi * step_kpa
+
+
+def trial_held(pressure_kpa: float, *, material_number: int, method: str, dx_m: float,
+               seed: int) -> bool:
+    """One planar trial of the study's scenario with the strip shifted by ``dx_m``."""
+    sc = load_scenario(name="study")
+    r = simulate_lift(material=sc.material_of(material_number), method=method,
+                      pressure_kpa=pressure_kpa, seed=seed, scenario=sc,
+                      path=nominal_path(sc, material_number, method, dx_m),
+                      options=LiftOptions(stop_when_dropped=True, visuals=False))
+    return outcome(r)[0]
+
+
+def one_search(job: tuple[int, str, float, float], *, seed: int) -> dict:
+    """The threshold of one (material, method, dx m, start kPa)."""
+    n, method, dx_m, start = job
+    probes: list[float] = []
+
+    def held(p: float) -> bool:
+        probes.append(p)
+        return trial_held(p, material_number=n, method=method, dx_m=dx_m, seed=seed)
+
+    edge_mm = load_scenario(name="study").edge_offset_m * 1e3
+    return {"material": n, "method": method, "dx_mm": dx_m * 1e3, "C_mm": edge_mm + dx_m * 1e3,
+            "threshold_kpa": least_holding_kpa(held, start), "probes": len(probes)}
+
+
+def figure(table: pd.DataFrame):
+    """Threshold against dx, one panel per material, one line per method."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    mats = sorted(table.material.unique())
+    fig, axes = plt.subplots(1, len(mats), figsize=(4.2 * len(mats), 3.6), squeeze=False,
+                             sharey=False)
+    for ax, n in zip(axes[0], mats, strict=True):
+        for method, g in table[table.material == n].groupby("method"):
+            g = g.sort_values("dx_mm")
+            ax.plot(g.dx_mm, g.threshold_kpa, "o-", label=f"method {method}")
+        ax.set_title(f"material {n}")
+        ax.set_xlabel("dx (mm): strip shifted along x_S\n(C = 5 mm + dx)")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("least holding pressure (kPa)")
+    axes[0][-1].legend()
+    fig.suptitle("One planar trial's threshold against the strip's placement (simulated)")
+    fig.tight_layout()
+    return fig
+
+
+class _BadInputError(Exception):
+    """A one-line message naming the flag and what it accepts."""
+
+
+def _parse(args) -> tuple[list[int], list[str], list[float], dict]:
+    try:
+        materials = [int(n) for n in args.materials.split(",")]
+        if not materials or not set(materials) <= {1, 2, 3, 4}:
+            raise ValueError
+    except ValueError:
+        raise _BadInputError(f"--materials: expected numbers from 1-4, comma-separated, got "
+                             f"{args.materials!r}") from None
+    if not args.methods or not set(args.methods) <= set("ABCD"):
+        raise _BadInputError(f"--methods: expected letters from ABCD, got {args.methods!r}")
+    try:
+        dxs = [float(v) * 1e-3 for v in args.dx_mm.split(",")]
+        if not dxs or any(not math.isfinite(d) or abs(d) > 0.01 for d in dxs):
+            raise ValueError
+    except ValueError:
+        raise _BadInputError(f"--dx-mm: expected shifts in [-10, 10] mm, comma-separated, got "
+                             f"{args.dx_mm!r}") from None
+    start: dict = {}
+    if args.start is not None:
+        try:
+            for r in pd.read_csv(args.start).itertuples():
+                start[(int(r.material), str(r.method))] = float(r.p_min_kpa)
+        except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
+            raise _BadInputError(f"--start: cannot read a study's results from {args.start}: "
+                                 f"{err}") from None
+    return materials, list(args.methods), dxs, start
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--materials", default="3,4")
+    ap.add_argument("--methods", default="AD")
+    ap.add_argument("--dx-mm", default="-4,-3,-2,-1,0,2,4")
+    ap.add_argument("--seed", type=int, default=0, help="the trials' vibration seed")
+    ap.add_argument("--start", type=Path, default=None,
+                    help="a study's results.csv: start each search at its P_min")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("-o", "--output-dir", type=Path)
+    args = ap.parse_args()
+    try:
+        materials, methods, dxs, start = _parse(args)
+    except _BadInputError as err:
+        print(err, file=sys.stderr)
+        return 2
+    jobs = [(n, m, dx, start.get((n, m), DEFAULT_START_KPA))
+            for n in materials for m in methods for dx in dxs]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        rows = list(pool.map(partial(one_search, seed=args.seed), jobs))
+    table = pd.DataFrame(rows)
+    print(table.pivot_table(index=["material", "dx_mm", "C_mm"], columns="method",
+                            values="threshold_kpa").to_string())
+    if args.output_dir is not None:
+        out = args.output_dir
+        write_with(out / "placement_thresholds.csv",
+                   partial(table.to_csv, index=False, float_format="%.6g"))
+        fig = figure(table)
+        write_with(out / "placement_thresholds.png", partial(fig.savefig, dpi=120, format="png"))
+        print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
