@@ -232,6 +232,41 @@ def _confirmed_step(trials: TrialLog, p0: float, k: int, k_max: int, confirm: in
     return k
 
 
+def grid_threshold_kpa(held: Callable[[float], bool], start_kpa: float, *,
+                       step_kpa: float = STEP_KPA, max_kpa: float = MAX_PRESSURE_KPA) -> float:
+    """The least pressure on the ``step_kpa`` grid at which ``held`` is true, searched from
+    ``start_kpa`` by doubling steps (down while it holds, up while it fails) and bisection,
+    assuming ``held`` is monotone; inf if it fails up to ``max_kpa``."""
+    k = max(1, round(start_kpa / step_kpa))
+    k_max = math.floor(max_kpa / step_kpa + 1e-9)
+    k = min(k, k_max)
+    if held(k * step_kpa):
+        hi, lo, jump = k, 0, 1
+        while hi - jump >= 1:
+            if not held((hi - jump) * step_kpa):
+                lo = hi - jump
+                break
+            hi -= jump
+            jump *= 2
+    else:
+        lo, jump = k, 1
+        while True:
+            if lo == k_max:
+                return math.inf
+            cand = min(lo + jump, k_max)
+            if held(cand * step_kpa):
+                hi = cand
+                break
+            lo, jump = cand, jump * 2
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if held(mid * step_kpa):
+            hi = mid
+        else:
+            lo = mid
+    return hi * step_kpa
+
+
 def search_task(scenario: Scenario, spec: SearchSpec, model: TrialModel) -> SearchResult:
     """One material and method's search (a picklable task for any executor).
 

@@ -15,11 +15,12 @@ one time step).
 
 With ``--cell-pmin`` each method runs instead at its own P_min *in the cell*: the least
 pressure on the 5 kPa grid at which the cell's lift (the nominal placement, seed 0, no
-placement noise) holds the strip at both time steps, searched from ``--pressures`` (up while
-it fails, down while it holds, at most ``MAX_PROBES`` probes; assuming, as the study's bisect
-does, that holding is monotone in the pressure). The planar study's P_min and the cell's differ
-by the robot's dynamics, the judge's rate (50 Hz in the study, the sensor's 500 Hz in the
-cell) and the placement noise; the probes are written to ``cell_pmin_probes.csv``.
+placement noise) holds the strip at both time steps, searched from ``--pressures`` (doubling
+steps down while it holds or up while it fails, then bisection; assuming, as the study's
+bisect does, that holding is monotone in the pressure). The planar study's P_min and the
+cell's differ by the robot's dynamics and the placement noise (the judge's rate, 50 Hz in the
+study against the sensor's 500 Hz in the cell, flips no study trial: ``scripts/judge_rate.py``);
+the probes are written to ``cell_pmin_probes.csv``.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ from dexlift.cell.cli.simulate_cmd import method_pressures
 from dexlift.cell.force_plots import fig15_force_profiles
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions
+from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.samples import SimulationDivergedError
 from dexlift.cell.scenario import load_scenario
 from dexlift.planning.materials import material
@@ -188,17 +190,14 @@ def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
     return runs, pressures, probes
 
 
-MAX_PROBES = 8
-"""``--cell-pmin``: the most pressures one method's search probes."""
-
-
 def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], links: int,
                ) -> tuple[float, dict[float, pd.DataFrame | str], list[dict]]:
     """``--cell-pmin``'s search for one method: (its P_min in the cell, the runs at P_min per
-    time step, the probes). A probe holds if the lift holds at the coarse step and then at the
-    fine one (a probe that fails at the coarse step is not run at the fine one); a diverged
-    run is a failed probe. If no probe holds within ``MAX_PROBES``, the
-    highest probe's runs are returned (and reported as not held)."""
+    time step, the probes), by ``cell.pressure_study.grid_threshold_kpa`` from ``start_kpa``.
+    A probe holds if the lift holds at the coarse step and then at the fine one (a probe that
+    fails at the coarse step is not run at the fine one); a diverged run is a failed probe. If
+    none holds up to the rated pressure, the highest probe's runs are returned (reported as not
+    held)."""
     log: list[dict] = []
     cache: dict[float, dict[float, pd.DataFrame | str]] = {}
 
@@ -216,25 +215,12 @@ def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], lin
             not isinstance(r, str) and bool(r["held_at_end"].iloc[0])) for dt, r in runs.items()}})
         return ok
 
-    step = 5.0
-    p = start_kpa
-    if holds(p):
-        best = p
-        while len(log) < MAX_PROBES and p - step > 0.0 and holds(p - step):
-            p -= step
-            best = p
-    else:
-        best = math.nan
-        while len(log) < MAX_PROBES:
-            p += step
-            if holds(p):
-                best = p
-                break
-        if math.isnan(best):
-            best = p
-            for dt in steps:  # the highest probe, at both steps, for the table
-                if dt not in cache[p]:
-                    cache[p][dt] = _run((method, dt), pressures={method: p}, links=links)
+    best = grid_threshold_kpa(holds, start_kpa)
+    if not math.isfinite(best):
+        best = max(cache)
+        for dt in steps:  # the highest probe, at both steps, for the table
+            if dt not in cache[best]:
+                cache[best][dt] = _run((method, dt), pressures={method: best}, links=links)
     return best, cache[best], log
 
 

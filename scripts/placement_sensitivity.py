@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
 from pathlib import Path
@@ -33,46 +32,12 @@ import pandas as pd
 
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
+from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.scenario import load_scenario
-from dexlift.cell.study_trials import MAX_PRESSURE_KPA, STEP_KPA, nominal_path, outcome
+from dexlift.cell.study_trials import nominal_path, outcome
 
 DEFAULT_START_KPA = 100.0
 """Where a search starts when ``--start`` gives no P_min for its material and method."""
-
-
-def least_holding_kpa(held: Callable[[float], bool], start_kpa: float, *,
-                      step_kpa: float = STEP_KPA, max_kpa: float = MAX_PRESSURE_KPA) -> float:
-    """The least pressure on the ``step_kpa`` grid at which ``held`` is true, searched from
-    ``start_kpa`` by doubling steps (down while it holds, up while it fails) and bisection,
-    assuming ``held`` is monotone; inf if it fails up to ``max_kpa``."""
-    k = max(1, round(start_kpa / step_kpa))
-    k_max = math.floor(max_kpa / step_kpa + 1e-9)
-    k = min(k, k_max)
-    if held(k * step_kpa):
-        hi, lo, jump = k, 0, 1
-        while hi - jump >= 1:
-            if not held((hi - jump) * step_kpa):
-                lo = hi - jump
-                break
-            hi -= jump
-            jump *= 2
-    else:
-        lo, jump = k, 1
-        while True:
-            if lo == k_max:
-                return math.inf
-            cand = min(lo + jump, k_max)
-            if held(cand * step_kpa):
-                hi = cand
-                break
-            lo, jump = cand, jump * 2
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if held(mid * step_kpa):
-            hi = mid
-        else:
-            lo = mid
-    return hi * step_kpa
 
 
 def trial_held(pressure_kpa: float, *, material_number: int, method: str, dx_m: float,
@@ -97,7 +62,7 @@ def one_search(job: tuple[int, str, float, float], *, seed: int) -> dict:
 
     edge_mm = load_scenario(name="study").edge_offset_m * 1e3
     return {"material": n, "method": method, "dx_mm": dx_m * 1e3, "C_mm": edge_mm + dx_m * 1e3,
-            "threshold_kpa": least_holding_kpa(held, start), "probes": len(probes)}
+            "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}
 
 
 def figure(table: pd.DataFrame):

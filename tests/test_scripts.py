@@ -90,10 +90,11 @@ def _script(name: str):
 
 @pytest.mark.parametrize("threshold", [3.0, 5.0, 7.0, 52.0, 100.0, 240.0, 598.0, 600.0, 601.0])
 @pytest.mark.parametrize("start", [5.0, 60.0, 300.0, 600.0])
-def test_placement_threshold_search_finds_the_grid_threshold(threshold, start):
+def test_grid_threshold_search_finds_the_grid_threshold(threshold, start):
     """Against a monotone oracle: the least 5 kPa grid pressure at or above the threshold (inf
     above 600 kPa), from any start, each pressure probed at most once."""
-    ps = _script("placement_sensitivity")
+    from dexlift.cell.pressure_study import grid_threshold_kpa
+
     probed: list[float] = []
 
     def held(p):
@@ -101,5 +102,5 @@ def test_placement_threshold_search_finds_the_grid_threshold(threshold, start):
         return p >= threshold
 
     expected = 5.0 * max(1, math.ceil(threshold / 5.0)) if threshold <= 600.0 else math.inf
-    assert ps.least_holding_kpa(held, start) == expected
+    assert grid_threshold_kpa(held, start) == expected
     assert len(probed) == len(set(probed))
