@@ -62,6 +62,11 @@ class SimulationSettings:
         compensate_payload: subtract from the Nano17's reading the change, since the tare, of
             the static reaction of the payload below the sensing weld (tool half + gripper) as
             the gripper turns (``ft_sensor.payload_wrench``).
+        placement_noise_m: the standard deviation (m) of the seeded placement noise of the
+            pressure study's trials, in x and y (``cell.study_trials.placement_noise``): an
+            ESTIMATE, 2 mm (the paper: the strip "lies in a predetermined position"; no
+            tolerance is given).
+        placement_noise_yaw_deg: the same in yaw (deg; the cell's trials only), 0.5 deg.
     """
 
     num_links: int = 50
@@ -70,6 +75,8 @@ class SimulationSettings:
     grasp_s: float = 1.0
     hold_s: float = 2.0
     compensate_payload: bool = True
+    placement_noise_m: float = 0.002
+    placement_noise_yaw_deg: float = 0.5
 
 
 DISCRETE_CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")
@@ -98,6 +105,8 @@ FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.hold_s": (*HOLD_RANGE_S, " s"),
     "simulation.grasp_s": (0.0, 60.0, " s"),
     "simulation.sensor_rate_hz": (10.0, 5000.0, " Hz"),
+    "simulation.placement_noise_m": (0.0, 0.01, " m"),
+    "simulation.placement_noise_yaw_deg": (0.0, 5.0, " deg"),
     "planning.step_m": (*STEP_RANGE_M, " m"),
     "planning.max_tcp_speed_m_per_s": (1e-3, 1.0, " m/s"),
     "planning.duration_s": (0.0, MAX_PLAN_DURATION_S, " s (0: the shortest under the limits)"),

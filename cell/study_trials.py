@@ -58,8 +58,6 @@ from dexlift.planning.paths import LiftPath
 STEP_KPA = 5.0
 MAX_PRESSURE_KPA = RATED_SUPPLY_PRESSURE_KPA
 """The searches' top: the gripper's rated supply pressure (kPa)."""
-PLACEMENT_NOISE_M = 0.002
-YAW_NOISE_DEG = 0.5
 STATIC_LIFT_KPA = 150.0
 """The first lift pressure of the simulated static hold (doubled until the strip is lifted)."""
 RELEASE_TAU_S = 4.0
@@ -151,7 +149,7 @@ def planar_trial_p0(scenario: Scenario, material_number: int | None, method: str
     ``simulated_static_hold`` (the strip has hung at the end pose for the whole hold). The
     trial's outcome is judged at the end of its hold, before the release, so it is the one
     ``planar_trial`` gives. Returns (held, stage lost in, P0 or None if not held)."""
-    dx, _, _ = placement_noise(seed)
+    dx, _, _ = placement_noise(scenario, seed)
     hold_s = scenario.simulation.hold_s
     release_s = RELEASE_TAU_S * math.log(max(pressure_kpa, RELEASE_FLOOR_KPA) / RELEASE_FLOOR_KPA)
     r = simulate_lift(material=scenario.material_of(material_number), method=method,
@@ -179,16 +177,20 @@ def planar_trial_p0(scenario: Scenario, material_number: int | None, method: str
     return True, "", p0_from_release(r, t_release)
 
 
-def placement_noise(seed: int) -> tuple[float, float, float]:
-    """(dx m, dy m, dyaw deg): the seeded placement noise of trial ``seed``."""
+def placement_noise(scenario: Scenario, seed: int) -> tuple[float, float, float]:
+    """(dx m, dy m, dyaw deg): the seeded placement noise of trial ``seed``, normal with the
+    scenario's ``simulation.placement_noise_m`` and ``placement_noise_yaw_deg`` as standard
+    deviations (each trial's draws are the same standard normals scaled: halving the noise
+    halves every trial's shift)."""
+    sim = scenario.simulation
     rng = np.random.default_rng(seed)
-    dx, dy = rng.normal(0.0, PLACEMENT_NOISE_M, 2)
-    return float(dx), float(dy), float(rng.normal(0.0, YAW_NOISE_DEG))
+    dx, dy = rng.normal(0.0, sim.placement_noise_m, 2)
+    return float(dx), float(dy), float(rng.normal(0.0, sim.placement_noise_yaw_deg))
 
 
 def perturbed(scenario: Scenario, seed: int) -> Scenario:
     """The scenario with the strip's placement perturbed by the seeded placement noise."""
-    dx, dy, dyaw = placement_noise(seed)
+    dx, dy, dyaw = placement_noise(scenario, seed)
     p = scenario.placement
     placement = dataclasses.replace(p, x_m=p.x_m + dx, y_m=p.y_m + dy, yaw_deg=p.yaw_deg + dyaw)
     return dataclasses.replace(scenario, placement=placement, random_seed=seed)
@@ -203,7 +205,7 @@ def outcome(result) -> tuple[bool, str]:
 def planar_trial(scenario: Scenario, material_number: int | None, method: str, pressure_kpa: float,
                  seed: int) -> tuple[bool, str]:
     """One simulated lift on the planar carrier: ``outcome``."""
-    dx, _, _ = placement_noise(seed)
+    dx, _, _ = placement_noise(scenario, seed)
     return outcome(simulate_lift(
         material=scenario.material_of(material_number), method=method,
         pressure_kpa=pressure_kpa,
@@ -216,7 +218,7 @@ def planar_trials(scenario: Scenario, material_number: int | None, method: str,
     """Trials ``seeds`` at one pressure on planar carriers, simulated side by side in one plant
     (``cell.lift_batch``): ``outcome`` per seed, as ``planar_trial`` would give it (to the
     contact solver's tolerance)."""
-    paths = [nominal_path(scenario, material_number, method, placement_noise(s)[0])
+    paths = [nominal_path(scenario, material_number, method, placement_noise(scenario, s)[0])
              for s in seeds]
     out = simulate_lift_batch(material=scenario.material_of(material_number), method=method,
                               pressure_kpa=pressure_kpa, seeds=seeds, paths=paths,

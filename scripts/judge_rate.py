@@ -63,7 +63,7 @@ def one_pressure(job: tuple[int, str, float], *, seeds: list[int], rate_hz: floa
     material_number, method, pressure = job
     sc = load_scenario(name="study")
     sc = sc.with_simulation(sensor_rate_hz=rate_hz)
-    paths = [nominal_path(sc, material_number, method, placement_noise(s)[0]) for s in seeds]
+    paths = [nominal_path(sc, material_number, method, placement_noise(sc, s)[0]) for s in seeds]
     outs = simulate_lift_batch(material=sc.material_of(material_number), method=method,
                                pressure_kpa=pressure, seeds=seeds, paths=paths, scenario=sc,
                                stop_when_dropped=False)

@@ -327,7 +327,7 @@ def test_batched_trials_match_single_runs():
                                                                grasp_s=0.8)
     m = material(2)
     seeds = [3, 4]
-    paths = [nominal_path(scenario, 2, "D", placement_noise(s)[0]) for s in seeds]
+    paths = [nominal_path(scenario, 2, "D", placement_noise(scenario, s)[0]) for s in seeds]
     common = dict(material=m, method="D", pressure_kpa=105.0, scenario=scenario)
     batch = simulate_lift_batch(seeds=seeds, paths=paths, **common)
     for seed, path, b in zip(seeds, paths, batch, strict=True):
@@ -428,7 +428,7 @@ def test_batch_runs_the_whole_schedule_when_asked():
     scenario = load_scenario(name="study").with_simulation(num_links=12, hold_s=0.5,
                                                            grasp_s=0.8)
     seeds = [1, 2]
-    paths = [nominal_path(scenario, 2, "D", placement_noise(s)[0]) for s in seeds]
+    paths = [nominal_path(scenario, 2, "D", placement_noise(scenario, s)[0]) for s in seeds]
     common = dict(material=material(2), method="D", pressure_kpa=20.0, scenario=scenario,
                   seeds=seeds, paths=paths)
     short = simulate_lift_batch(**common)
@@ -441,3 +441,30 @@ def test_batch_runs_the_whole_schedule_when_asked():
         assert s.samples["t_s"].iloc[-1] < w.schedule.t_lift_start_s + 1.0 < t_end
         after = w.samples["t_s"] >= w.schedule.t_lift_start_s
         assert not w.samples["held"][after].any()
+
+
+def test_placement_noise_scales_with_the_scenario():
+    """The trials' placement noise is the scenario's: the same draws scaled by its standard
+    deviations (half the noise, half of every shift; none at 0), and out-of-range values are
+    refused by the scenario's check."""
+    import dataclasses
+
+    from dexlift.cell.scenario import validate
+    from dexlift.cell.study_trials import placement_noise
+    from dexlift.planning.errors import InputError
+
+    sc = load_scenario(name="study")
+    half = dataclasses.replace(sc, simulation=dataclasses.replace(
+        sc.simulation, placement_noise_m=0.5 * sc.simulation.placement_noise_m,
+        placement_noise_yaw_deg=0.5 * sc.simulation.placement_noise_yaw_deg))
+    none = dataclasses.replace(sc, simulation=dataclasses.replace(
+        sc.simulation, placement_noise_m=0.0, placement_noise_yaw_deg=0.0))
+    for seed in range(11):
+        full = np.array(placement_noise(sc, seed))
+        assert np.allclose(placement_noise(half, seed), 0.5 * full, rtol=1e-12, atol=0.0)
+        assert placement_noise(none, seed) == (0.0, 0.0, 0.0)
+    assert abs(placement_noise(sc, 8)[0]) > 1.5 * sc.simulation.placement_noise_m  # seed 8: far
+    bad = dataclasses.replace(sc, simulation=dataclasses.replace(sc.simulation,
+                                                                 placement_noise_m=-0.001))
+    with pytest.raises(InputError, match="placement_noise_m"):
+        validate(bad)
