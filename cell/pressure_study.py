@@ -236,7 +236,13 @@ def grid_threshold_kpa(held: Callable[[float], bool], start_kpa: float, *,
                        step_kpa: float = STEP_KPA, max_kpa: float = MAX_PRESSURE_KPA) -> float:
     """The least pressure on the ``step_kpa`` grid at which ``held`` is true, searched from
     ``start_kpa`` by doubling steps (down while it holds, up while it fails) and bisection,
-    assuming ``held`` is monotone; inf if it fails up to ``max_kpa``."""
+    assuming ``held`` is monotone; inf if it fails up to ``max_kpa``.
+
+    Raises:
+        ValueError: ``start_kpa`` not a finite positive number.
+    """
+    if not (math.isfinite(start_kpa) and start_kpa > 0.0):
+        raise ValueError(f"start_kpa must be a finite positive pressure, got {start_kpa!r}")
     k = max(1, round(start_kpa / step_kpa))
     k_max = math.floor(max_kpa / step_kpa + 1e-9)
     k = min(k, k_max)

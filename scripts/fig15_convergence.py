@@ -101,13 +101,9 @@ def main() -> int:
     except argparse.ArgumentTypeError as err:
         print(f"--pressures: {err}", file=sys.stderr)
         return 2
-    try:
-        coarse, fine = map(float, args.steps.split(","))
-        if not 0.0 < fine < coarse <= 0.01:
-            raise ValueError
-    except ValueError:
-        print(f"--steps: expected coarse,fine (s) with 0 < fine < coarse <= 0.01, got "
-              f"{args.steps!r}", file=sys.stderr)
+    bad, (coarse, fine) = _checked_steps_and_workers(args)
+    if bad:
+        print(bad, file=sys.stderr)
         return 2
     if args.cell_pmin:
         runs, pressures, probes = _searched_runs(pressures, (coarse, fine), args)
@@ -118,7 +114,7 @@ def main() -> int:
                                            jobs), strict=True))
         probes = []
     failed = {job: r for job, r in runs.items() if isinstance(r, str)}
-    for reason in failed.values():
+    for reason in dict.fromkeys(failed.values()):  # once each
         print(reason, file=sys.stderr)
     if failed:
         return 1
@@ -173,6 +169,21 @@ def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int,
         return f"method {method} at {dt * 1e3:g} ms: {err}"
 
 
+def _checked_steps_and_workers(args) -> tuple[str, tuple[float, float]]:
+    """("", (coarse, fine)) from --steps, or (the one-line error, (nan, nan)) for a bad
+    --workers or --steps."""
+    if args.workers < 1:
+        return f"--workers: expected 1 or more, got {args.workers}", (math.nan, math.nan)
+    try:
+        coarse, fine = map(float, args.steps.split(","))
+        if not 0.0 < fine < coarse <= 0.01:
+            raise ValueError
+    except ValueError:
+        return (f"--steps: expected coarse,fine (s) with 0 < fine < coarse <= 0.01, got "
+                f"{args.steps!r}"), (math.nan, math.nan)
+    return "", (coarse, fine)
+
+
 def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
                    ) -> tuple[dict, dict[str, float], list[dict]]:
     """``--cell-pmin``: each method's search (one per worker), its runs at its P_min per time
@@ -183,6 +194,11 @@ def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
             METHODS, [start[m] for m in METHODS]), strict=True))
     runs, pressures, probes = {}, {}, []
     for m, (p, at_p, log) in found.items():
+        if not math.isfinite(p):
+            runs[(m, steps[0])] = (f"method {m}: no pressure up to the rated one holds the strip "
+                                   "in the cell at both steps")
+            runs[(m, steps[1])] = runs[(m, steps[0])]
+            continue
         pressures[m] = p
         runs.update({(m, dt): df for dt, df in at_p.items()})
         probes += [{"method": m, **row} for row in log]
@@ -196,8 +212,7 @@ def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], lin
     time step, the probes), by ``cell.pressure_study.grid_threshold_kpa`` from ``start_kpa``.
     A probe holds if the lift holds at the coarse step and then at the fine one (a probe that
     fails at the coarse step is not run at the fine one); a diverged run is a failed probe. If
-    none holds up to the rated pressure, the highest probe's runs are returned (reported as not
-    held)."""
+    none holds up to the rated pressure: (inf, no runs, the probes)."""
     log: list[dict] = []
     cache: dict[float, dict[float, pd.DataFrame | str]] = {}
 
@@ -217,10 +232,7 @@ def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], lin
 
     best = grid_threshold_kpa(holds, start_kpa)
     if not math.isfinite(best):
-        best = max(cache)
-        for dt in steps:  # the highest probe, at both steps, for the table
-            if dt not in cache[best]:
-                cache[best][dt] = _run((method, dt), pressures={method: best}, links=links)
+        return best, {}, log
     return best, cache[best], log
 
 

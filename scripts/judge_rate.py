@@ -33,14 +33,16 @@ from dexlift.cell.io import write_with
 from dexlift.cell.judge import lost_stage, summarise
 from dexlift.cell.lift_batch import simulate_lift_batch
 from dexlift.cell.scenario import load_scenario
+from dexlift.cell.scenario_settings import FIELD_RANGES
 from dexlift.cell.schedule import TcpSchedule
 from dexlift.cell.study_trials import STEP_KPA, nominal_path, placement_noise
 
-STUDY_RATE_HZ = 50.0
-"""The rate the ``study`` scenario judges at (models/cell/scenarios.yaml)."""
+STUDY_RATE_HZ = load_scenario(name="study").simulation.sensor_rate_hz
+"""The rate the ``study`` scenario judges at (models/cell/scenarios.yaml: 50 Hz)."""
 
 
-def longest_unsealed_s(t: np.ndarray, held: np.ndarray, t_from_s: float, period_s: float) -> float:
+def longest_unsealed_s(t: np.ndarray, held: np.ndarray, *, t_from_s: float,
+                       period_s: float) -> float:
     """The longest run of consecutive unsealed samples at or after ``t_from_s``, in s (a run
     of n samples counts n periods)."""
     best = run = 0
@@ -79,8 +81,8 @@ def one_pressure(job: tuple[int, str, float], *, seeds: list[int], rate_hz: floa
             "seed": seed, "held_fast": out.held, "lost_in_fast": out.lost_in,
             "held_50hz": slow_held, "lost_in_50hz": slow_lost,
             "longest_unsealed_s": longest_unsealed_s(
-                df["t_s"].to_numpy(), df["held"].to_numpy(), schedule.t_lift_start_s,
-                1.0 / rate_hz),
+                df["t_s"].to_numpy(), df["held"].to_numpy(), t_from_s=schedule.t_lift_start_s,
+                period_s=1.0 / rate_hz),
             "min_sealed_after_lift": float(df["sealed_fraction"][
                 df["t_s"] >= schedule.t_lift_start_s].min())})
     return rows
@@ -128,13 +130,16 @@ def _jobs(args) -> tuple[list[tuple[int, str, float]], dict[tuple[int, str], flo
             raise ValueError
     except ValueError:
         raise _BadInputError(f"--materials: expected numbers from 1-4, comma-separated, got "
-                        f"{args.materials!r}") from None
+                             f"{args.materials!r}") from None
     if not args.methods or not set(args.methods) <= set("ABCD"):
         raise _BadInputError(f"--methods: expected letters from ABCD, got {args.methods!r}")
     every = args.rate_hz / STUDY_RATE_HZ
-    if not (args.rate_hz > STUDY_RATE_HZ and abs(every - round(every)) < 1e-9):
+    top = FIELD_RANGES["simulation.sensor_rate_hz"][1]
+    if not (STUDY_RATE_HZ < args.rate_hz <= top and abs(every - round(every)) < 1e-9):
         raise _BadInputError(f"--rate-hz: expected a whole multiple of {STUDY_RATE_HZ:g} Hz above "
-                        f"it, got {args.rate_hz:g}")
+                             f"it, up to {top:g} Hz, got {args.rate_hz:g}")
+    if args.workers < 1:
+        raise _BadInputError(f"--workers: expected 1 or more, got {args.workers}")
     if not 0 <= args.trials <= 50:
         raise _BadInputError(f"--trials: expected 0-50, got {args.trials}")
     try:

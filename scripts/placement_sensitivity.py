@@ -34,6 +34,7 @@ from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.scenario import load_scenario
+from dexlift.cell.scenario_settings import SEED_RANGE
 from dexlift.cell.study_trials import nominal_path, outcome
 
 DEFAULT_START_KPA = 100.0
@@ -110,11 +111,17 @@ def _parse(args) -> tuple[list[int], list[str], list[float], dict]:
     except ValueError:
         raise _BadInputError(f"--dx-mm: expected shifts in [-10, 10] mm, comma-separated, got "
                              f"{args.dx_mm!r}") from None
+    if args.workers < 1:
+        raise _BadInputError(f"--workers: expected 1 or more, got {args.workers}")
+    if not 0 <= args.seed <= SEED_RANGE[1]:
+        raise _BadInputError(f"--seed: expected 0-{SEED_RANGE[1]}, got {args.seed}")
     start: dict = {}
     if args.start is not None:
         try:
             for r in pd.read_csv(args.start).itertuples():
-                start[(int(r.material), str(r.method))] = float(r.p_min_kpa)
+                p = float(r.p_min_kpa)
+                if math.isfinite(p) and p > 0.0:  # a search without an answer: the default
+                    start[(int(r.material), str(r.method))] = p
         except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
             raise _BadInputError(f"--start: cannot read a study's results from {args.start}: "
                                  f"{err}") from None

@@ -30,6 +30,11 @@ def test_every_script_has_help(name):
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--steps", "0.001"], "--steps"),
     ("bench_batch.py", ["--sizes", "0"], "--sizes"),
     ("judge_rate.py", ["--rate-hz", "70"], "--rate-hz"),
+    ("judge_rate.py", ["--rate-hz", "10000"], "--rate-hz"),
+    ("judge_rate.py", ["--workers", "0"], "--workers"),
+    ("placement_sensitivity.py", ["--workers", "0"], "--workers"),
+    ("placement_sensitivity.py", ["--seed", "-1"], "--seed"),
+    ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--workers", "0"], "--workers"),
     ("placement_sensitivity.py", ["--dx-mm", "-20"], "--dx-mm"),
     ("placement_sensitivity.py", ["--materials", "0"], "--materials"),
     ("placement_sensitivity.py", ["--methods", "X"], "--methods"),
@@ -52,8 +57,8 @@ def test_judge_rate_longest_unsealed_spell_counts_samples_after_the_lift():
     jr = _judge_rate()
     t = np.arange(10) * 0.002
     held = np.array([0, 0, 0, 1, 0, 0, 1, 0, 1, 1], dtype=bool)  # before t = 0.004: ignored
-    assert jr.longest_unsealed_s(t, held, 0.004, 0.002) == pytest.approx(0.004)
-    assert jr.longest_unsealed_s(t, np.ones(10, dtype=bool), 0.0, 0.002) == 0.0
+    assert jr.longest_unsealed_s(t, held, t_from_s=0.004, period_s=0.002) == pytest.approx(0.004)
+    assert jr.longest_unsealed_s(t, np.ones(10, dtype=bool), t_from_s=0.0, period_s=0.002) == 0.0
 
 
 def test_judge_rate_slow_judge_misses_a_dip_between_its_samples():
@@ -104,3 +109,11 @@ def test_grid_threshold_search_finds_the_grid_threshold(threshold, start):
     expected = 5.0 * max(1, math.ceil(threshold / 5.0)) if threshold <= 600.0 else math.inf
     assert grid_threshold_kpa(held, start) == expected
     assert len(probed) == len(set(probed))
+
+
+@pytest.mark.parametrize("start", [math.inf, math.nan, 0.0, -5.0])
+def test_grid_threshold_search_refuses_a_start_that_is_no_pressure(start):
+    from dexlift.cell.pressure_study import grid_threshold_kpa
+
+    with pytest.raises(ValueError, match="start_kpa"):
+        grid_threshold_kpa(lambda p: True, start)
