@@ -1,7 +1,7 @@
 """How each method's threshold pressure depends on where the strip lies along its length.
 
     python scripts/placement_sensitivity.py [--materials 3,4] [--methods AD]
-                                            [--dx-mm=-4,-3,-2,-1,0,2,4] [--seed 0]
+                                            [--dx-mm=-4,-3,-2,-1,0,2,4,6,8] [--seed 0]
                                             [--start results.csv] [--workers 2] [-o DIR]
 
 The pressure study's trials differ by a seeded placement noise (``cell.study_trials``: the
@@ -132,7 +132,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--materials", default="3,4")
     ap.add_argument("--methods", default="AD")
-    ap.add_argument("--dx-mm", default="-4,-3,-2,-1,0,2,4",
+    ap.add_argument("--dx-mm", default="-4,-3,-2,-1,0,2,4,6,8",
                     help="the shifts (mm), comma-separated; write --dx-mm=-4,0,4 (a leading "
                          "minus needs the =)")
     ap.add_argument("--seed", type=int, default=0, help="the trials' vibration seed")
