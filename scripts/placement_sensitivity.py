@@ -74,17 +74,21 @@ def figure(table: pd.DataFrame):
     import matplotlib.pyplot as plt
 
     mats = sorted(table.material.unique())
-    fig, axes = plt.subplots(1, len(mats), figsize=(4.2 * len(mats), 3.6), squeeze=False,
-                             sharey=False)
-    for ax, n in zip(axes[0], mats, strict=True):
+    cols = min(2, len(mats))
+    rows = -(-len(mats) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[len(mats):]:
+        ax.set_visible(False)
+    for ax, n in zip(axes.flat, mats, strict=False):
         for method, g in table[table.material == n].groupby("method"):
             g = g.sort_values("dx_mm")
             ax.plot(g.dx_mm, g.threshold_kpa, "o-", label=f"method {method}")
         ax.set_title(f"material {n}")
         ax.set_xlabel("dx (mm): strip shifted along x_S\n(C = 5 mm + dx)")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("least holding pressure (kPa)")
-    axes[0][-1].legend()
+    for row in axes:
+        row[0].set_ylabel("least holding pressure (kPa)")
+    axes.flat[0].legend()
     fig.suptitle("One planar trial's threshold against the strip's placement (simulated)")
     fig.tight_layout()
     return fig
