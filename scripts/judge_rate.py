@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from dexlift.cell.cli.common import BadFlagError, material_method_lists
 from dexlift.cell.io import write_with
 from dexlift.cell.judge import lost_stage, summarise
 from dexlift.cell.lift_batch import simulate_lift_batch
@@ -101,7 +102,7 @@ def main() -> int:
     args = ap.parse_args()
     try:
         jobs, p_min = _jobs(args)
-    except _BadInputError as err:
+    except BadFlagError as err:
         print(err, file=sys.stderr)
         return 2
     seeds = list(range(args.trials + 1))
@@ -117,43 +118,31 @@ def main() -> int:
     return 0
 
 
-class _BadInputError(Exception):
-    """A one-line message naming the flag and what it accepts."""
-
-
 def _jobs(args) -> tuple[list[tuple[int, str, float]], dict[tuple[int, str], float]]:
     """The (material, method, pressure) batches to run, and the study's P_min, from the
-    flags (``_BadInputError`` on bad input)."""
-    try:
-        materials = [int(n) for n in args.materials.split(",")]
-        if not set(materials) <= {1, 2, 3, 4}:
-            raise ValueError
-    except ValueError:
-        raise _BadInputError(f"--materials: expected numbers from 1-4, comma-separated, got "
-                             f"{args.materials!r}") from None
-    if not args.methods or not set(args.methods) <= set("ABCD"):
-        raise _BadInputError(f"--methods: expected letters from ABCD, got {args.methods!r}")
+    flags (``BadFlagError`` on bad input)."""
+    materials, methods = material_method_lists(args.materials, args.methods)
     every = args.rate_hz / STUDY_RATE_HZ
     top = FIELD_RANGES["simulation.sensor_rate_hz"][1]
     if not (STUDY_RATE_HZ < args.rate_hz <= top and abs(every - round(every)) < 1e-9):
-        raise _BadInputError(f"--rate-hz: expected a whole multiple of {STUDY_RATE_HZ:g} Hz above "
+        raise BadFlagError(f"--rate-hz: expected a whole multiple of {STUDY_RATE_HZ:g} Hz above "
                              f"it, up to {top:g} Hz, got {args.rate_hz:g}")
     if args.workers < 1:
-        raise _BadInputError(f"--workers: expected 1 or more, got {args.workers}")
+        raise BadFlagError(f"--workers: expected 1 or more, got {args.workers}")
     if not 0 <= args.trials <= 50:
-        raise _BadInputError(f"--trials: expected 0-50, got {args.trials}")
+        raise BadFlagError(f"--trials: expected 0-50, got {args.trials}")
     try:
         results = pd.read_csv(args.results)
         p_min = {(int(r.material), str(r.method)): float(r.p_min_kpa)
                  for r in results.itertuples()}
     except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
-        raise _BadInputError(f"--results: cannot read a study's results from {args.results}: "
+        raise BadFlagError(f"--results: cannot read a study's results from {args.results}: "
                         f"{err}") from None
     jobs = []
     for n in materials:
-        for m in args.methods:
+        for m in methods:
             if (n, m) not in p_min or not np.isfinite(p_min[(n, m)]):
-                raise _BadInputError(f"--results: no finite P_min for material {n}, method {m} in "
+                raise BadFlagError(f"--results: no finite P_min for material {n}, method {m} in "
                                 f"{args.results}")
             jobs += [(n, m, p_min[(n, m)]), (n, m, p_min[(n, m)] - STEP_KPA)]
     return jobs, p_min

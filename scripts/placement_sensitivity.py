@@ -30,6 +30,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from dexlift.cell.cli.common import BadFlagError, material_method_lists
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
@@ -94,31 +95,19 @@ def figure(table: pd.DataFrame):
     return fig
 
 
-class _BadInputError(Exception):
-    """A one-line message naming the flag and what it accepts."""
-
-
 def _parse(args) -> tuple[list[int], list[str], list[float], dict]:
-    try:
-        materials = [int(n) for n in args.materials.split(",")]
-        if not materials or not set(materials) <= {1, 2, 3, 4}:
-            raise ValueError
-    except ValueError:
-        raise _BadInputError(f"--materials: expected numbers from 1-4, comma-separated, got "
-                             f"{args.materials!r}") from None
-    if not args.methods or not set(args.methods) <= set("ABCD"):
-        raise _BadInputError(f"--methods: expected letters from ABCD, got {args.methods!r}")
+    materials, methods = material_method_lists(args.materials, args.methods)
     try:
         dxs = [float(v) * 1e-3 for v in args.dx_mm.split(",")]
         if not dxs or any(not math.isfinite(d) or abs(d) > 0.01 for d in dxs):
             raise ValueError
     except ValueError:
-        raise _BadInputError(f"--dx-mm: expected shifts in [-10, 10] mm, comma-separated, got "
+        raise BadFlagError(f"--dx-mm: expected shifts in [-10, 10] mm, comma-separated, got "
                              f"{args.dx_mm!r}") from None
     if args.workers < 1:
-        raise _BadInputError(f"--workers: expected 1 or more, got {args.workers}")
+        raise BadFlagError(f"--workers: expected 1 or more, got {args.workers}")
     if not 0 <= args.seed <= SEED_RANGE[1]:
-        raise _BadInputError(f"--seed: expected 0-{SEED_RANGE[1]}, got {args.seed}")
+        raise BadFlagError(f"--seed: expected 0-{SEED_RANGE[1]}, got {args.seed}")
     start: dict = {}
     if args.start is not None:
         try:
@@ -127,9 +116,9 @@ def _parse(args) -> tuple[list[int], list[str], list[float], dict]:
                 if math.isfinite(p) and p > 0.0:  # a search without an answer: the default
                     start[(int(r.material), str(r.method))] = p
         except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
-            raise _BadInputError(f"--start: cannot read a study's results from {args.start}: "
+            raise BadFlagError(f"--start: cannot read a study's results from {args.start}: "
                                  f"{err}") from None
-    return materials, list(args.methods), dxs, start
+    return materials, methods, dxs, start
 
 
 def main() -> int:
@@ -147,7 +136,7 @@ def main() -> int:
     args = ap.parse_args()
     try:
         materials, methods, dxs, start = _parse(args)
-    except _BadInputError as err:
+    except BadFlagError as err:
         print(err, file=sys.stderr)
         return 2
     jobs = [(n, m, dx, start.get((n, m), DEFAULT_START_KPA))

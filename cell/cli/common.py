@@ -34,6 +34,26 @@ class OneLineParser(argparse.ArgumentParser):
         sys.exit(EXIT_BAD_INPUT)
 
 
+class BadFlagError(ValueError):
+    """A script's bad flag: its message is the one line to print (naming the flag and what it
+    accepts) before exiting with ``EXIT_BAD_INPUT``."""
+
+
+def material_method_lists(materials: str, methods: str) -> tuple[list[int], list[str]]:
+    """Table 1's material numbers from "1,3,4" and method letters from "AD" (a script's
+    ``--materials`` and ``--methods``); ``BadFlagError`` otherwise."""
+    try:
+        numbers = [int(n) for n in materials.split(",")]
+        if not set(numbers) <= {1, 2, 3, 4}:
+            raise ValueError
+    except ValueError:
+        raise BadFlagError(f"--materials: expected numbers from 1-4, comma-separated, got "
+                           f"{materials!r}") from None
+    if not methods or not set(methods) <= set("ABCD"):
+        raise BadFlagError(f"--methods: expected letters from ABCD, got {methods!r}")
+    return numbers, list(methods)
+
+
 def check_output_path(flag: str, path: Path | None) -> None:
     """Refuses up front (InputError, exit 2) an output that cannot be written: a folder, a path
     under a file, or one in a folder that is not writable. Missing folders are created when
