@@ -34,35 +34,37 @@ from dexlift.cell.cli.common import BadFlagError, material_method_lists
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
-from dexlift.cell.scenario import load_scenario
+from dexlift.cell.scenario import Scenario, load_scenario
 from dexlift.cell.scenario_settings import SEED_RANGE
 from dexlift.cell.study_trials import nominal_path, outcome
+from dexlift.planning.paths import LiftPath
 
 DEFAULT_START_KPA = 100.0
 """Where a search starts when ``--start`` gives no P_min for its material and method."""
 
 
-def trial_held(pressure_kpa: float, *, material_number: int, method: str, dx_m: float,
-               seed: int) -> bool:
-    """One planar trial of the study's scenario with the strip shifted by ``dx_m``."""
-    sc = load_scenario(name="study")
-    r = simulate_lift(material=sc.material_of(material_number), method=method,
-                      pressure_kpa=pressure_kpa, seed=seed, scenario=sc,
-                      path=nominal_path(sc, material_number, method, dx_m),
+def trial_held(pressure_kpa: float, *, scenario: Scenario, material_number: int, method: str,
+               path: LiftPath, seed: int) -> bool:
+    """One planar trial of ``scenario`` along ``path`` (the nominal one, shifted)."""
+    r = simulate_lift(material=scenario.material_of(material_number), method=method,
+                      pressure_kpa=pressure_kpa, seed=seed, scenario=scenario, path=path,
                       options=LiftOptions(stop_when_dropped=True, visuals=False))
     return outcome(r)[0]
 
 
 def one_search(job: tuple[int, str, float, float], *, seed: int) -> dict:
-    """The threshold of one (material, method, dx m, start kPa)."""
+    """The threshold of one (material, method, dx m, start kPa), in the study's scenario
+    (loaded, and the shifted path made, once per search)."""
     n, method, dx_m, start = job
+    sc = load_scenario(name="study")
+    path = nominal_path(sc, n, method, dx_m)
     probes: list[float] = []
 
     def held(p: float) -> bool:
         probes.append(p)
-        return trial_held(p, material_number=n, method=method, dx_m=dx_m, seed=seed)
+        return trial_held(p, scenario=sc, material_number=n, method=method, path=path, seed=seed)
 
-    edge_mm = load_scenario(name="study").edge_offset_m * 1e3
+    edge_mm = sc.edge_offset_m * 1e3
     return {"material": n, "method": method, "dx_mm": dx_m * 1e3, "C_mm": edge_mm + dx_m * 1e3,
             "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}
 
