@@ -17,6 +17,7 @@ import math
 
 from pydrake.systems.framework import DiagramBuilder
 
+from dexlift.cell.breakaway import first_breakaway_s
 from dexlift.cell.kernel import AirSupply, RunRequest, run_rigs
 from dexlift.cell.lift_result import LiftResult, lift_result
 from dexlift.cell.lift_sim import LiftOptions
@@ -101,11 +102,15 @@ def simulate_cell_lift(*, scenario: Scenario, material: Material, method: str,
         material_porous=material.porous, method=m,
         supply=AirSupply(pressure_kpa=pressure_kpa, seeds=[seed], constants=constants),
         sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=opts.stop_when_dropped,
-        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip))
+        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip,
+        static_friction_ratio=sim.static_friction_ratio,
+        breakaway_speed_m_per_s=sim.breakaway_speed_m_per_s))
     meta = {"material": material.label, "material_number": material.number, "method": method,
             "pressure_kpa": pressure_kpa, "seed": seed, "num_links": sim.num_links,
             "time_step_s": sc.plant_config.time_step, "flow_scale": constants.flow_scale,
             "rim_opening_weight": constants.rim_opening_weight,
+            "static_friction_ratio": sim.static_friction_ratio,
+            "t_breakaway_s": first_breakaway_s(run.lying),
             "tcp": path.tcp, "gripper": m.gripper, "trajectory": m.trajectory,
             "carrier": carrier.kind, "plan_duration_s": joint_plan.duration_s,
             "gripper_version": sc.gripper, "scenario": sc}

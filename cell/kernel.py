@@ -31,12 +31,13 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
+from dexlift.cell.breakaway import FRICTION_CHECK_PERIOD_S, LyingFriction
 from dexlift.cell.carriers import CarrierMotion
 from dexlift.cell.ft_sensor import Nano17Sensor
 from dexlift.cell.grip_log import GripLogger
 from dexlift.cell.judge import held_now
 from dexlift.cell.pneumatic import PneumaticConstants, PneumaticGripper
-from dexlift.cell.rig import Rig
+from dexlift.cell.rig import COVERING_STIFFNESS_N_PER_M, Rig
 from dexlift.cell.samples import SimulationDivergedError
 from dexlift.cell.schedule import TcpSchedule
 from dexlift.cell.strip import Strip
@@ -93,6 +94,8 @@ class KernelRun:
     t_stopped_s: float | None
     X_GTc: RigidTransform
     grip_log: GripLogger | None = None
+    lying: LyingFriction | None = None
+    """The lying parts' static/kinetic friction and its switches (None: one coefficient)."""
 
 
 def classic_tcp_in_gripper(plant: MultibodyPlant, rig: Rig) -> RigidTransform:
@@ -138,23 +141,26 @@ def divergence_monitor(plant: MultibodyPlant, v_limits: FloatArray) -> Callable:
 
 def run_checking_drops(simulator: Simulator, schedule: TcpSchedule,
                        held: Callable[[], list[bool]] | None,
-                       progress: Callable[[float, float], None] | None = None) -> float | None:
+                       progress: Callable[[float, float], None] | None = None,
+                       lying: LyingFriction | None = None) -> float | None:
     """Advances an initialised simulator to the schedule's end. With ``held`` (whether each
     strip is held now), it checks every ``CHECK_PERIOD_S`` and stops once every strip is
     lost: not held after having been held, or not held once the lift has begun. Returns that
     check's time, or None if the run went to the end. ``progress(t_s, t_end_s)`` is called
     after every ``CHECK_PERIOD_S`` of simulated time (the run is the same in one advance or
-    in many: the plant's steps and the samples do not depend on where it pauses).
+    in many: the plant's steps and the samples do not depend on where it pauses). With
+    ``lying`` (started), its ``update`` runs every ``FRICTION_CHECK_PERIOD_S``, at the same
+    times whether or not the run checks for drops.
 
     Raises:
         SimulationDivergedError: the monitor saw a blow-up, or the contact solver failed.
     """
     root = simulator.get_context()
     try:
-        if held is None and progress is None:
+        if held is None and progress is None and lying is None:
             simulator.AdvanceTo(schedule.t_end_s)
             return None
-        return _advance_in_checks(simulator, schedule, held, progress)
+        return _advance_in_checks(simulator, schedule, held, progress, lying)
     except RuntimeError as err:
         if isinstance(err, SimulationDivergedError):
             raise
@@ -164,13 +170,21 @@ def run_checking_drops(simulator: Simulator, schedule: TcpSchedule,
 
 def _advance_in_checks(simulator: Simulator, schedule: TcpSchedule,
                        held: Callable[[], list[bool]] | None,
-                       progress: Callable[[float, float], None] | None) -> float | None:
+                       progress: Callable[[float, float], None] | None,
+                       lying: LyingFriction | None) -> float | None:
     held_once: NDArray[np.bool_] | None = None
     lost: NDArray[np.bool_] | None = None
-    t = 0.0
+    root = simulator.get_context()
+    dt = CHECK_PERIOD_S if lying is None else FRICTION_CHECK_PERIOD_S
+    per_check = round(CHECK_PERIOD_S / dt)
+    t, n = 0.0, 0
     while t < schedule.t_end_s - 1e-9:
-        t = min(t + CHECK_PERIOD_S, schedule.t_end_s)
+        t, n = min(t + dt, schedule.t_end_s), n + 1
         simulator.AdvanceTo(t)
+        if lying is not None:
+            lying.update(root)
+            if n % per_check and t < schedule.t_end_s - 1e-9:
+                continue
         if progress is not None:
             progress(t, schedule.t_end_s)
         if held is None:
@@ -264,6 +278,10 @@ class RunRequest:
     """Called with (t_s, t_end_s) as the run advances (``run_checking_drops``)."""
     log_grip: bool = False
     """Also log the sensor rig's grip forces (``cell.grip_log``)."""
+    static_friction_ratio: float = 1.0
+    """mu_s / mu_k of the strips on their coverings (1: one coefficient; ``cell.breakaway``)."""
+    breakaway_speed_m_per_s: float = 0.002
+    """The lying part's breakaway speed (``cell.breakaway``)."""
 
 
 def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
@@ -306,11 +324,21 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
     # each strip's joints get the strip's rate limit; every other velocity the common one
     limits = np.max([divergence_limits(plant, rig.strip) for rig in rigs], axis=0)
     simulator.set_monitor(divergence_monitor(plant, limits))
+    lying = None
+    if request.static_friction_ratio != 1.0:
+        lying = LyingFriction.for_rigs(
+            plant, scene_graph, strips=[rig.strip for rig in rigs],
+            table_bodies=[rig.table_body for rig in rigs],
+            static_ratio=request.static_friction_ratio,
+            breakaway_speed_m_per_s=request.breakaway_speed_m_per_s,
+            stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
+        lying.start(root)
     simulator.Initialize()
     radius = request.supply.constants.face_radius_m
     t_stopped = run_checking_drops(simulator, schedule, (lambda: [
         held_now(plant, pc, strip=rig.strip, gripper_body=rig.gripper_body, X_GTc=X_GTc,
                  radius_m=radius) for rig in rigs]) if request.stop_when_dropped else None,
-        request.progress)
+        request.progress, lying)
     return KernelRun(root=root, plant=plant, air=air, state_log=log_x, wrench_log=log_f,
-                     period_s=period, t_stopped_s=t_stopped, X_GTc=X_GTc, grip_log=grip)
+                     period_s=period, t_stopped_s=t_stopped, X_GTc=X_GTc, grip_log=grip,
+                     lying=lying)

@@ -112,7 +112,9 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
     run = run_rigs(builder, plant, scene_graph, rigs, motions, RunRequest(
         material_porous=material.porous, method=m,
         supply=AirSupply(pressure_kpa=pressure_kpa, seeds=list(seeds), constants=constants),
-        sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=stop_when_dropped))
+        sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=stop_when_dropped,
+        static_friction_ratio=sim.static_friction_ratio,
+        breakaway_speed_m_per_s=sim.breakaway_speed_m_per_s))
     t, X = logged(run.state_log.FindLog(run.root), run.period_s)
     schedule = motions[0].schedule
     out = []

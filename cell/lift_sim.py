@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from pydrake.systems.framework import DiagramBuilder
 
+from dexlift.cell.breakaway import first_breakaway_s
 from dexlift.cell.carriers import PlanarCarrier
 from dexlift.cell.ft_sensor import Nano17Spec
 from dexlift.cell.kernel import RELEASE_DELAY_S, AirSupply, RunRequest, run_rigs
@@ -116,11 +117,15 @@ def simulate_lift(*, material: Material, method: str, pressure_kpa: float,
     run = run_rigs(builder, plant, scene_graph, [rig], [motion], RunRequest(
         material_porous=material.porous, method=m, supply=supply,
         sample_rate_hz=sim.sensor_rate_hz, stop_when_dropped=opts.stop_when_dropped,
-        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip))
+        sensor_rig=0, progress=opts.progress, log_grip=opts.log_grip,
+        static_friction_ratio=sim.static_friction_ratio,
+        breakaway_speed_m_per_s=sim.breakaway_speed_m_per_s))
     meta = {"material": material.label, "method": method, "pressure_kpa": pressure_kpa,
             "seed": seed, "num_links": sim.num_links, "time_step_s": sc.plant_config.time_step,
             "flow_scale": constants.flow_scale,
-            "rim_opening_weight": constants.rim_opening_weight, "tcp": path.tcp,
+            "rim_opening_weight": constants.rim_opening_weight,
+            "static_friction_ratio": sim.static_friction_ratio,
+            "t_breakaway_s": first_breakaway_s(run.lying), "tcp": path.tcp,
             "gripper": m.gripper,
             "trajectory": m.trajectory, "carrier": carrier.kind}
     return lift_result(run, rig, motion.schedule, tcp_frame=tcp_frame,

@@ -62,6 +62,8 @@ class Rig:
     nano17: ModelInstanceIndex
     gripper: ModelInstanceIndex
     gripper_body: RigidBody
+    table_body: RigidBody
+    """The table, whose collision geometry is the covering the strip lies on."""
 
     def tcp_frame(self, plant: MultibodyPlant, tcp: str) -> Frame:
         """The gripper's ``tcp_classic`` or ``tcp_shifted`` frame (after Finalize)."""
@@ -101,17 +103,26 @@ def _add_model(parser: Parser, url: str, visuals: bool) -> ModelInstanceIndex:
     return instance
 
 
+def add_table(plant: MultibodyPlant, parser: Parser, *, X_WS: RigidTransform, length_m: float,
+              visuals: bool = True) -> RigidBody:
+    """The table welded centred under a strip of ``length_m`` lying at X_WS, its covering's
+    top at X_WS's height (before Finalize); returns its body (the covering's geometry)."""
+    table = _add_model(parser, "package://dexlift/table/table.sdf", visuals)
+    p_W_mid = X_WS.multiply([0.5 * length_m, 0.0, 0.0])
+    X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], X_WS.translation()[2] - COVERING_TOP_Z_M])
+    table_body = plant.GetBodyByName("table", table)
+    plant.WeldFrames(plant.world_frame(), table_body.body_frame(), X_W_table)
+    return table_body
+
+
 def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser, *,
                   material: Material, X_WS: RigidTransform, num_links: int, gripper_name: str,
                   carrier: Carrier, strip_name: str = "strip", visuals: bool = True) -> Rig:
     """Adds one rig (module docstring) with its table centred under the strip and the
     covering's top at X_WS's height (before Finalize). Several share a plant when the parser
     renames repeated models and each strip and carrier has its own name."""
-    table = _add_model(parser, "package://dexlift/table/table.sdf", visuals)
-    p_W_mid = X_WS.multiply([0.5 * material.length_m, 0.0, 0.0])
-    X_W_table = RigidTransform([p_W_mid[0], p_W_mid[1], X_WS.translation()[2] - COVERING_TOP_Z_M])
-    table_body = plant.GetBodyByName("table", table)
-    plant.WeldFrames(plant.world_frame(), table_body.body_frame(), X_W_table)
+    table_body = add_table(plant, parser, X_WS=X_WS, length_m=material.length_m,
+                           visuals=visuals)
     strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
                       name=strip_name, visual=visuals)
     handles = carrier.add_to_plant(plant, X_WS)
@@ -123,7 +134,7 @@ def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser
     gripper_body = plant.GetBodyByName("gripper_body", grip)
     apply_strip_friction(plant, scene_graph, strip=strip, table_body=table_body, nano17=nano,
                          gripper_body=gripper_body)
-    return Rig(strip, handles, nano, grip, gripper_body)
+    return Rig(strip, handles, nano, grip, gripper_body, table_body)
 
 
 def build_table_rigs(builder: DiagramBuilder, *, plant_config: MultibodyPlantConfig,
@@ -201,11 +212,11 @@ def build_cell_rig(builder: DiagramBuilder, *, scenario: Scenario, material: Mat
         if carrier is not None:
             added["handles"] = carrier.add_to_plant(plant, X_WS)
             filter_irrelevant_collisions(plant, scene_graph, strip, scenario.working_arm)
-        added.update(strip=strip, nano=nano, gripper_body=gripper_body)
+        added.update(strip=strip, nano=nano, gripper_body=gripper_body, table_body=table_body)
 
     cell = build_cell(scenario=scenario, builder=builder, add_models=add_models,
                       locked_joints=idle_arm_locks(scenario), plant_config=scenario.plant_config,
                       meshcat=meshcat)
     handles = added.get("handles") or CarrierHandles(cell.robot, cell.flange_frame)
     return cell, Rig(added["strip"], handles, added["nano"], cell.models["gripper"],
-                     added["gripper_body"])
+                     added["gripper_body"], added["table_body"])

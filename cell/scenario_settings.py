@@ -67,6 +67,11 @@ class SimulationSettings:
             ESTIMATE, 2 mm (the paper: the strip "lies in a predetermined position"; no
             tolerance is given).
         placement_noise_yaw_deg: the same in yaw (deg; the cell's trials only), 0.5 deg.
+        static_friction_ratio: r = mu_s / mu_k of the strip on the covering, mu_k being
+            Table 1's k (``cell.breakaway``): 1 (the default) is one coefficient, as the paper
+            gives; no static coefficient of these fabrics on the neoprene is published.
+        breakaway_speed_m_per_s: the free end's speed along the covering above which the
+            lying part counts as sliding (m/s; ``cell.breakaway``): an ESTIMATE, 2 mm/s.
     """
 
     num_links: int = 50
@@ -77,6 +82,8 @@ class SimulationSettings:
     compensate_payload: bool = True
     placement_noise_m: float = 0.002
     placement_noise_yaw_deg: float = 0.5
+    static_friction_ratio: float = 1.0
+    breakaway_speed_m_per_s: float = 0.002
 
 
 DISCRETE_CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")
@@ -99,6 +106,11 @@ LENGTH_RANGE_M = (0.1, 5.0)
 STEP_RANGE_M = (1e-4, 0.05)
 """Accepted waypoint spacings of a lift path (m)."""
 
+STATIC_FRICTION_RATIO_RANGE = (1.0, 1.9)
+"""Accepted mu_s / mu_k: at r >= 2 no covering coefficient pairs with the strip's to r k (Drake's
+harmonic combination, ``cell.strip.friction_split``); 1.9 is far above the 1.1-1.5 usual for
+textiles."""
+
 FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.pressure_kpa": (*PRESSURE_RANGE_KPA, " kPa gauge (the gripper's rated supply)"),
     "simulation.num_links": (*LINKS_RANGE, ""),
@@ -107,6 +119,9 @@ FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.sensor_rate_hz": (10.0, 5000.0, " Hz"),
     "simulation.placement_noise_m": (0.0, 0.01, " m"),
     "simulation.placement_noise_yaw_deg": (0.0, 5.0, " deg"),
+    "simulation.static_friction_ratio": (*STATIC_FRICTION_RATIO_RANGE,
+                                         " (mu_s / mu_k of the strip on the covering)"),
+    "simulation.breakaway_speed_m_per_s": (1e-4, 0.05, " m/s"),
     "planning.step_m": (*STEP_RANGE_M, " m"),
     "planning.max_tcp_speed_m_per_s": (1e-3, 1.0, " m/s"),
     "planning.duration_s": (0.0, MAX_PLAN_DURATION_S, " s (0: the shortest under the limits)"),

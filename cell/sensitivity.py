@@ -50,6 +50,9 @@ ESTIMATES = ("grid_standoff_m", "exit_gap_m", "uncovered_gap_m", "permeance_ref_
              "drag_coefficient", "turbulence_intensity", "g2_kept_fraction",
              *SCENARIO_ESTIMATES, "jet_spread_tan", "vibration_rate_hz")
 """The varied estimates (``g2_kept_fraction`` is 1 - ``g2_redirected_fraction``)."""
+STATIC_FRICTION = "static_friction_ratio"
+"""The row name of a static-friction variant (``static_friction_rows``): its ``factor`` is
+r = mu_s / mu_k itself (the nominal, r = 1, is one coefficient, so +-50 % has no meaning)."""
 FACTORS = (0.5, 1.5)
 MATERIALS = (1, 3, 4)
 METHODS = ("A", "D")
@@ -58,8 +61,11 @@ PAPER_A_OVER_D_PCT = {1: 35.0, 2: 19.0, 3: 76.0, 4: 65.0}
 
 
 def scenario_variant(sc: Scenario, name: str, factor: float) -> Scenario:
-    """The scenario with a ``SCENARIO_ESTIMATES`` estimate at ``factor`` x its value (other
-    names: the scenario unchanged)."""
+    """The scenario with a ``SCENARIO_ESTIMATES`` estimate at ``factor`` x its value, or, for
+    ``STATIC_FRICTION``, with mu_s / mu_k = ``factor`` itself (other names: the scenario
+    unchanged)."""
+    if name == STATIC_FRICTION:
+        return sc.with_simulation(static_friction_ratio=factor)
     if name == "bending_rigidity":
         return dataclasses.replace(sc, bending_rigidity_scale=sc.bending_rigidity_scale * factor)
     if name == "edge_offset_C":
@@ -98,6 +104,8 @@ def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: 
                  **({"value_bending_rigidity_scale": sc.bending_rigidity_scale}
                     if name == "bending_rigidity" else {}),
                  **({"value_edge_offset_m": sc.edge_offset_m} if name == "edge_offset_C" else {}),
+                 **({"value_static_friction_ratio": sc.simulation.static_friction_ratio}
+                    if name == STATIC_FRICTION else {}),
                  "flow_scale": cal.flow_scale, "rim_opening_weight": cal.rim_opening_weight}
     p = {(r.material, r.method): r.p_min_kpa for r in results}
     for n in MATERIALS:
@@ -113,12 +121,16 @@ def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: 
 
 def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
                       estimates: tuple[str, ...] = ESTIMATES, nominal: bool = True,
+                      static_friction_ratios: tuple[float, ...] = (),
                       progress: Callable[[pd.DataFrame], None] | None = None) -> pd.DataFrame:
     """The nominal row (unless ``nominal`` is False), then each estimate at each of
-    ``FACTORS`` (module docstring); ``progress`` gets the table so far after each row."""
+    ``FACTORS`` (module docstring), then a ``STATIC_FRICTION`` row for each of
+    ``static_friction_ratios`` (r = mu_s / mu_k, ``cell.breakaway``); ``progress`` gets the
+    table so far after each row."""
     rows = []
     variants = [("nominal", 1.0)] if nominal else []
-    for name, factor in variants + [(e, f) for e in estimates for f in FACTORS]:
+    variants += [(e, f) for e in estimates for f in FACTORS]
+    for name, factor in variants + [(STATIC_FRICTION, r) for r in static_friction_ratios]:
         try:
             row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
                               base_seed=base_seed)

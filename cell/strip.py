@@ -115,11 +115,21 @@ def friction_split(*, k_covering: float, f_gripper: float) -> FrictionSplit:
     larger of the two pair values equals mu_strip itself.
     """
     mu_s = max(k_covering, f_gripper)
-    return FrictionSplit(
-        mu_strip=mu_s,
-        mu_covering=1.0 / (2.0 / k_covering - 1.0 / mu_s),
-        mu_gripper=1.0 / (2.0 / f_gripper - 1.0 / mu_s),
-    )
+    return FrictionSplit(mu_strip=mu_s, mu_covering=partner_mu(k_covering, mu_s),
+                         mu_gripper=partner_mu(f_gripper, mu_s))
+
+
+def partner_mu(mu_pair: float, mu_strip: float) -> float:
+    """The coefficient that pairs with the strip's ``mu_strip`` to ``mu_pair`` under Drake's
+    combination 2 mu1 mu2 / (mu1 + mu2): 1 / (2 / mu_pair - 1 / mu_strip).
+
+    Raises:
+        ValueError: mu_pair >= 2 mu_strip (no positive partner exists).
+    """
+    if not 0.0 < mu_pair < 2.0 * mu_strip:
+        raise ValueError(f"a pair coefficient {mu_pair} needs a partner of the strip's "
+                         f"{mu_strip}: it must be in (0, {2.0 * mu_strip})")
+    return 1.0 / (2.0 / mu_pair - 1.0 / mu_strip)
 
 
 def contact_properties(mu: float, *, point_stiffness_N_per_m: float) -> ProximityProperties:
@@ -345,5 +355,6 @@ __all__ = [
     "combined_friction",
     "friction_split",
     "link_lengths",
+    "partner_mu",
     "set_friction",
 ]

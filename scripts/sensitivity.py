@@ -4,6 +4,11 @@
 
 Each estimate at -50 % and +50 %, the calibration redone, A and D searched on materials 1, 3, 4
 (``dexlift.cell.sensitivity``). About 3-4 minutes per row on 2 workers; 15 rows.
+
+    python scripts/sensitivity.py --only --no-nominal --static-friction 1.25 1.5 -o sf.csv
+
+adds (here: only) a row per ratio mu_s / mu_k of the lying strip on the covering
+(``dexlift.cell.breakaway``), recalibrated the same way.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from pathlib import Path
 
 from dexlift.cell.executors import make_executor
 from dexlift.cell.io import write_with
+from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
 from dexlift.cell.sensitivity import ESTIMATES, sensitivity_table
 
 
@@ -23,8 +29,18 @@ def main() -> int:
     ap.add_argument("--confirm", type=int, default=2, help="confirmations per search")
     ap.add_argument("--only", nargs="*", choices=ESTIMATES, default=list(ESTIMATES))
     ap.add_argument("--no-nominal", action="store_true", help="leave out the nominal row")
+    ap.add_argument("--static-friction", type=float, nargs="*", default=[], metavar="R",
+                    help="also a row for each mu_s / mu_k ratio R of the lying strip on the "
+                         "covering (cell.breakaway; each in [1, 1.9]), recalibrated like the "
+                         "others")
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args()
+    lo, hi = STATIC_FRICTION_RATIO_RANGE
+    bad = [r for r in args.static_friction if not lo <= r <= hi]
+    if bad:
+        print(f"sensitivity.py: error: --static-friction: each R must be in [{lo:g}, {hi:g}], "
+              f"got {bad[0]:g}", file=sys.stderr)
+        return 2
 
     def show(table) -> None:
         # the table so far, written after every row (a long run keeps what it has done)
@@ -41,6 +57,7 @@ def main() -> int:
     with make_executor(workers=args.workers, scheduler=None) as ex:
         table = sensitivity_table(executor=ex, confirm=args.confirm,
                                   estimates=tuple(args.only), nominal=not args.no_nominal,
+                                  static_friction_ratios=tuple(args.static_friction),
                                   progress=show)
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     print(f"wrote {args.output}", file=sys.stderr)
