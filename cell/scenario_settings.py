@@ -108,8 +108,8 @@ STEP_RANGE_M = (1e-4, 0.05)
 
 STATIC_FRICTION_RATIO_RANGE = (1.0, 1.9)
 """Accepted mu_s / mu_k: at r >= 2 no covering coefficient pairs with the strip's to r k (Drake's
-harmonic combination, ``cell.strip.friction_split``); 1.9 is far above the 1.1-1.5 usual for
-textiles."""
+harmonic combination, ``cell.strip.friction_split``), so the range stops at 1.9 (an upper
+bound, not a value from a measurement)."""
 
 FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.pressure_kpa": (*PRESSURE_RANGE_KPA, " kPa gauge (the gripper's rated supply)"),
