@@ -75,8 +75,8 @@ def scenario_variant(sc: Scenario, name: str, factor: float) -> Scenario:
 
 def estimate_value(name: str, factor: float) -> dict[str, float]:
     """The air-law constants that set estimate ``name`` to ``factor`` x its value (none for
-    the ``SCENARIO_ESTIMATES``)."""
-    if name in SCENARIO_ESTIMATES:
+    the ``SCENARIO_ESTIMATES`` and ``STATIC_FRICTION``)."""
+    if name in SCENARIO_ESTIMATES or name == STATIC_FRICTION:
         return {}
     nominal = PneumaticConstants()
     if name == "g2_kept_fraction":

@@ -85,3 +85,19 @@ def test_scenario_estimates_change_the_strip_and_the_paths():
         t1 = method_path(variant, m, method("A")).waypoints
         assert t1["x_strip_m"].iloc[0] == pytest.approx(L + 0.5 * FACE_DIAMETER_M, abs=1e-9)
     assert scenario_variant(sc, "grid_standoff_m", 1.5) == sc
+
+
+def test_static_friction_variant_sets_the_ratio_itself_and_no_air_constant():
+    """A static-friction row's factor is r = mu_s / mu_k itself (its nominal, 1, is one
+    coefficient) and changes nothing but that setting."""
+    import dataclasses
+
+    from dexlift.cell.scenario import load_scenario
+    from dexlift.cell.sensitivity import STATIC_FRICTION
+
+    sc = load_scenario(name="study")
+    variant = scenario_variant(sc, STATIC_FRICTION, 1.25)
+    assert variant.simulation.static_friction_ratio == 1.25
+    assert sc.simulation.static_friction_ratio == 1.0
+    assert dataclasses.replace(variant, simulation=sc.simulation) == sc
+    assert estimate_value(STATIC_FRICTION, 1.25) == {}
