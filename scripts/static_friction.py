@@ -1,47 +1,140 @@
-"""How far static friction of the lying part would move T1's estimate (issue 13, item 4).
+"""How far static friction of the lying part moves T1's load and threshold (issue 13, item 4).
 
     python scripts/static_friction.py [--ratios 1,1.1,1.2,1.3,1.5] [-o table.csv]
+    python scripts/static_friction.py --simulate [--ratios 1,1.25,1.5] [--materials 1,2,3,4]
+        [--methods AD] [--start docs/pressure_study_results.csv] [--workers 2] -o sim.csv
 
-Drake's discrete plant uses one (the dynamic) friction coefficient, so the simulation's lying
-part breaks away at Table 1's k. This prints the quasi-static P_min (``cell.quasi_static``, with
-``static_friction_ratio`` r = mu_s / mu_k, k the kinetic coefficient) of methods A and D on the
-four materials for each r, A's excess over D, and how much A over D moves from r = 1 if A is
-rescaled so that material 2's stays put (the simulation's calibration fits A on material 2,
-so a rise common to all materials is absorbed there): no mu_s / mu_k for these fabrics on
+r = mu_s / mu_k, k (Table 1) being the kinetic coefficient; no mu_s / mu_k of these fabrics on
 neoprene was found, so r is varied, not chosen.
+
+Without ``--simulate``: the quasi-static P_min (``cell.quasi_static``) of methods A and D on the
+four materials for each r, A's excess over D, and how much A over D moves from r = 1 if A is
+rescaled so that material 2's stays put (the calibration fits A on material 2, so a rise common
+to all materials is absorbed there).
+
+With ``--simulate``: the simulation itself, with the lying part sticking at mu_s until it breaks
+away (``dexlift.cell.breakaway``; the scenario's ``simulation.static_friction_ratio``), the
+calibrated constants unchanged (their r = 1 fit: for a recalibrated comparison use
+``scripts/sensitivity.py --static-friction``). For each material, method and r, in the study's
+scenario (planar carrier, 20 links, trial 0's seed, the strip where the path expects it): one
+lift at the method's P_min of ``--start`` (its lift-stage peak force at the sensor, when the
+lying part first broke away, held or not) and that trial's threshold (the least 5 kPa step at
+which it holds, ``grid_threshold_kpa`` from that P_min).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import pandas as pd
 
+from dexlift.cell.cli.common import BadFlagError, material_method_lists
 from dexlift.cell.io import write_with
+from dexlift.cell.lift_sim import LiftOptions, simulate_lift
+from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.quasi_static import static_friction_table
+from dexlift.cell.scenario import load_scenario
+from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
+from dexlift.cell.study_trials import nominal_path, outcome
+
+DEFAULT_START = Path(__file__).resolve().parents[1] / "docs" / "pressure_study_results.csv"
+"""The shipped study's table: each search starts at its P_min."""
+
+
+def one_case(job: tuple[int, str, float, float]) -> dict:
+    """One (material, method, r, start kPa): the lift at the start pressure and the threshold."""
+    n, method, ratio, start = job
+    sc = load_scenario(name="study").with_simulation(static_friction_ratio=ratio)
+    path = nominal_path(sc, n, method, 0.0)
+    opts = LiftOptions(stop_when_dropped=True, visuals=False)
+
+    def run(p: float):
+        return simulate_lift(material=sc.material_of(n), method=method, pressure_kpa=p, seed=0,
+                             scenario=sc, path=path, options=opts)
+
+    first = run(start)
+    lift = first.samples[first.samples["stage"] == "lift"]
+    probes = [start]
+
+    def held(p: float) -> bool:
+        if p == start:
+            return outcome(first)[0]
+        probes.append(p)
+        return outcome(run(p))[0]
+
+    held_at, lost_in = outcome(first)
+    return {"material": n, "method": method, "static_friction_ratio": ratio,
+            "pressure_kpa": start, "held": held_at, "lost_in": lost_in,
+            "lift_peak_N": float(lift["F_N"].max()) if len(lift) else math.nan,
+            "t_breakaway_s": first.meta["t_breakaway_s"],
+            "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}
+
+
+def _ratios(text: str, *, first_one: bool) -> list[float]:
+    lo, hi = STATIC_FRICTION_RATIO_RANGE
+    try:
+        ratios = [float(x) for x in text.split(",")]
+        if not ratios or any(not lo <= r <= hi for r in ratios) or (first_one and ratios[0] != 1):
+            raise ValueError
+    except ValueError:
+        start = "starting with 1, " if first_one else ""
+        raise BadFlagError(f"--ratios: expected numbers in [{lo:g}, {hi:g}], {start}"
+                           f"comma-separated, got {text!r}") from None
+    return ratios
+
+
+def _starts(path: Path) -> dict[tuple[int, str], float]:
+    try:
+        return {(int(r.material), str(r.method)): float(r.p_min_kpa)
+                for r in pd.read_csv(path).itertuples()
+                if math.isfinite(float(r.p_min_kpa)) and float(r.p_min_kpa) > 0.0}
+    except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
+        raise BadFlagError(f"--start: cannot read a study's results from {path}: {err}") from None
+
+
+def simulate(args) -> pd.DataFrame:
+    ratios = _ratios(args.ratios or "1,1.25,1.5", first_one=False)
+    materials, methods = material_method_lists(args.materials, args.methods)
+    if args.workers < 1:
+        raise BadFlagError(f"--workers: expected 1 or more, got {args.workers}")
+    start = _starts(args.start)
+    missing = [(n, m) for n in materials for m in methods if (n, m) not in start]
+    if missing:
+        raise BadFlagError(f"--start: {args.start} has no P_min for material {missing[0][0]}, "
+                           f"method {missing[0][1]}")
+    jobs = [(n, m, r, start[(n, m)]) for n in materials for m in methods for r in ratios]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        return pd.DataFrame(list(pool.map(one_case, jobs)))
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--ratios", default="1,1.1,1.2,1.3,1.5",
-                    help="mu_s / mu_k values, comma-separated, each >= 1")
+    ap.add_argument("--ratios", default=None,
+                    help="mu_s / mu_k values, comma-separated, each in [1, 1.9] (default "
+                         "1,1.1,1.2,1.3,1.5; with --simulate 1,1.25,1.5)")
+    ap.add_argument("--simulate", action="store_true", help="simulate (module docstring)")
+    ap.add_argument("--materials", default="1,2,3,4", help="with --simulate")
+    ap.add_argument("--methods", default="AD", help="with --simulate")
+    ap.add_argument("--start", type=Path, default=DEFAULT_START,
+                    help="with --simulate: a study's results.csv (each method's P_min)")
+    ap.add_argument("--workers", type=int, default=2, help="with --simulate")
     ap.add_argument("-o", "--output", type=Path, default=None)
     args = ap.parse_args()
     try:
-        ratios = [float(x) for x in args.ratios.split(",")]
-    except ValueError:
-        print(f"--ratios: expected numbers >= 1 separated by commas, got {args.ratios!r}",
-              file=sys.stderr)
+        if args.simulate:
+            df = simulate(args)
+        else:
+            df = static_friction_table(_ratios(args.ratios or "1,1.1,1.2,1.3,1.5",
+                                               first_one=True))
+    except BadFlagError as err:
+        print(err, file=sys.stderr)
         return 2
-    if not ratios or ratios[0] != 1.0 or any(not r >= 1.0 for r in ratios):
-        print(f"--ratios: expected numbers >= 1 starting with 1, got {args.ratios!r}",
-              file=sys.stderr)
-        return 2
-    df = static_friction_table(ratios)
     with pd.option_context("display.width", 200, "display.max_columns", 40):
-        print(df.round(1).to_string(index=False))
+        print(df.round(3).to_string(index=False))
     if args.output is not None:
         write_with(args.output, lambda tmp: df.to_csv(tmp, index=False, float_format="%.6g"))
     return 0

@@ -139,3 +139,20 @@ def test_bad_ratio_and_speed_are_refused() -> None:
     with pytest.raises(ValueError, match="breakaway_speed"):
         LyingFriction.for_rigs(None, None, strips=[], table_bodies=[], static_ratio=1.2,
                                breakaway_speed_m_per_s=0.0, stiffness_N_per_m=1e6)
+
+
+def test_t1_drags_the_lying_part_free_t2_keeps_it_sticking() -> None:
+    """With mu_s = 1.5 k, the study's material 2 at 150 kPa (held by both): T1 (method A) breaks
+    the lying part away once its lift has begun (the paper's drag), T2 (method D) never (its path
+    keeps the lying part at rest, so the static coefficient is never reached)."""
+    from dexlift.cell.lift_sim import simulate_lift
+    from dexlift.cell.scenario import load_scenario
+
+    sc = load_scenario(name="study").with_simulation(static_friction_ratio=1.5)
+    runs = {m: simulate_lift(material=sc.material_of(2), method=m, pressure_kpa=150.0,
+                             scenario=sc) for m in "AD"}
+    a, d = runs["A"], runs["D"]
+    assert a.summary["held"] and d.summary["held"]
+    assert a.meta["static_friction_ratio"] == 1.5
+    assert a.schedule.t_lift_start_s <= a.meta["t_breakaway_s"] < a.schedule.t_lift_end_s
+    assert math.isnan(d.meta["t_breakaway_s"])

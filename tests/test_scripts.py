@@ -26,6 +26,13 @@ def test_every_script_has_help(name):
 @pytest.mark.parametrize("script, args, flag", [
     ("static_friction.py", ["--ratios", "0.5"], "--ratios"),
     ("static_friction.py", ["--ratios", "1,x"], "--ratios"),
+    ("static_friction.py", ["--ratios", "1,2.5"], "--ratios"),
+    ("static_friction.py", ["--simulate", "--ratios", "2.5"], "--ratios"),
+    ("static_friction.py", ["--simulate", "--materials", "7"], "--materials"),
+    ("static_friction.py", ["--simulate", "--workers", "0"], "--workers"),
+    ("static_friction.py", ["--simulate", "--start", "/nonexistent/results.csv"], "--start"),
+    ("sensitivity.py", ["--only", "--static-friction", "2.5", "-o", "/tmp/never.csv"],
+     "--static-friction"),
     ("fig15_convergence.py", ["--pressures", "1,2"], "--pressures"),
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--steps", "0.001"], "--steps"),
     ("bench_batch.py", ["--sizes", "0"], "--sizes"),
