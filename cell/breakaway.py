@@ -26,9 +26,16 @@ Assumptions (named):
 - r is one number for every material: no static coefficient of these fabrics on the neoprene
   is published (the paper gives one coefficient, k); r = 1 (the default) is the single
   coefficient, the model before this module.
-- The breakaway speed v_b (default 2 mm/s) lies between SAP's creep of a sticking contact
-  (about 0.1 mm/s at 80 % of the friction limit, measured in ``tests/test_breakaway.py``'s
-  rig) and the lift's drag speed (tens of mm/s).
+- A free end more than ``LIFTED_M`` above the covering has no lying part behind it: the state
+  is then left as it is (a strip that lands again lands in that state).
+- The breakaway speed v_b (default 2 mm/s, an ESTIMATE) lies above SAP's creep of a sticking
+  contact (below 0.5 mm/s at 80 % of the static limit: ``tests/test_breakaway.py``). In T1's
+  lift the lying part sticks and slips: the free end's median speed is a fraction of a mm/s,
+  with bursts of tens of mm/s, so v_b lies inside the motion's own range and the lift-stage
+  peak force depends on it (the stick-slip events differ); docs/results.md reports the
+  thresholds and peaks against v_b.
+- The covering's coefficient is replaced for all its pairs: strip-covering, and also the
+  gripper's and the Nano17's with the covering, which never touch in a lift.
 """
 
 from __future__ import annotations
@@ -49,6 +56,9 @@ FRICTION_CHECK_PERIOD_S = 0.01
 """How often the lying parts' states are checked (s)."""
 RESTICK_FRACTION = 0.5
 """A sliding lying part sticks again below this fraction of the breakaway speed."""
+LIFTED_M = 0.001
+"""A free end more than this above where it lies (m) has left the covering: the strip has no
+lying part then, and its state is left as it is."""
 
 
 @dataclass(frozen=True)
@@ -95,6 +105,11 @@ class LyingFriction:
         if not breakaway_speed_m_per_s > 0.0:
             raise ValueError("breakaway_speed_m_per_s must be > 0, got "
                              f"{breakaway_speed_m_per_s}")
+        if len(strips) != len(table_bodies):
+            raise ValueError(f"{len(strips)} strips but {len(table_bodies)} tables")
+        covering_ids = [list(plant.GetCollisionGeometriesForBody(b)) for b in table_bodies]
+        if not all(covering_ids):
+            raise ValueError("a table has no collision geometry (no covering to switch)")
         static, kinetic = [], []
         for strip in strips:
             fr = strip.friction
@@ -102,8 +117,7 @@ class LyingFriction:
             static.append(partner_mu(static_ratio * k, fr.mu_strip))
             kinetic.append(fr.mu_covering)
         return cls(plant=plant, scene_graph=scene_graph, strips=strips,
-                   covering_ids=[list(plant.GetCollisionGeometriesForBody(b))
-                                 for b in table_bodies],
+                   covering_ids=covering_ids,
                    mu_covering_static=static, mu_covering_kinetic=kinetic,
                    breakaway_speed_m_per_s=breakaway_speed_m_per_s,
                    stiffness_N_per_m=stiffness_N_per_m)
@@ -121,9 +135,19 @@ class LyingFriction:
         pc = self.plant.GetMyContextFromRoot(root)
         return abs(float(self.strips[i].planar_joint.get_translational_velocity(pc)[0]))
 
+    def free_end_lying(self, root: Context, i: int) -> bool:
+        """Whether rig i's free end is on the covering: its centre line at most
+        ``LIFTED_M`` above where it lies (the planar joint's second coordinate is
+        z_S - thickness / 2)."""
+        pc = self.plant.GetMyContextFromRoot(root)
+        return float(self.strips[i].planar_joint.get_translation(pc)[1]) <= LIFTED_M
+
     def update(self, root: Context) -> None:
-        """Switches each rig whose lying part broke away or came to rest."""
+        """Switches each rig whose lying part broke away or came to rest; a rig whose free end
+        has left the covering has no lying part and keeps its state."""
         for i, sticking in enumerate(self.sticking):
+            if not self.free_end_lying(root, i):
+                continue
             v = self.free_end_speed_m_per_s(root, i)
             if sticking and v > self.breakaway_speed_m_per_s:
                 self._set(root, i, sticking=False)

@@ -179,7 +179,8 @@ def _advance_in_checks(simulator: Simulator, schedule: TcpSchedule,
     per_check = round(CHECK_PERIOD_S / dt)
     t, n = 0.0, 0
     while t < schedule.t_end_s - 1e-9:
-        t, n = min(t + dt, schedule.t_end_s), n + 1
+        n += 1
+        t = min(n * dt, schedule.t_end_s)  # n dt, not a running sum: the checks stay on 0.25 k
         simulator.AdvanceTo(t)
         if lying is not None:
             lying.update(root)

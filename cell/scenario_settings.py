@@ -107,9 +107,13 @@ STEP_RANGE_M = (1e-4, 0.05)
 """Accepted waypoint spacings of a lift path (m)."""
 
 STATIC_FRICTION_RATIO_RANGE = (1.0, 1.9)
-"""Accepted mu_s / mu_k: at r >= 2 no covering coefficient pairs with the strip's to r k (Drake's
-harmonic combination, ``cell.strip.friction_split``), so the range stops at 1.9 (an upper
-bound, not a value from a measurement)."""
+"""Accepted mu_s / mu_k. Under Drake's harmonic combination a covering coefficient pairs with the
+strip's mu_strip = max(k, f) to r k only if r k < 2 mu_strip (``cell.strip.partner_mu``),
+which every r < 2 satisfies (for Table 1's materials k > f, so r >= 2 has none); the range
+stops at 1.9 (an upper bound, not a value from a measurement)."""
+BREAKAWAY_SPEED_RANGE_M_PER_S = (5e-4, 0.02)
+"""Accepted breakaway speeds (m/s): above SAP's creep of a sticking strip (below 0.5 mm/s,
+``tests/test_breakaway.py``), at most 20 mm/s."""
 
 FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.pressure_kpa": (*PRESSURE_RANGE_KPA, " kPa gauge (the gripper's rated supply)"),
@@ -121,7 +125,7 @@ FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.placement_noise_yaw_deg": (0.0, 5.0, " deg"),
     "simulation.static_friction_ratio": (*STATIC_FRICTION_RATIO_RANGE,
                                          " (mu_s / mu_k of the strip on the covering)"),
-    "simulation.breakaway_speed_m_per_s": (1e-4, 0.05, " m/s"),
+    "simulation.breakaway_speed_m_per_s": (*BREAKAWAY_SPEED_RANGE_M_PER_S, " m/s"),
     "planning.step_m": (*STEP_RANGE_M, " m"),
     "planning.max_tcp_speed_m_per_s": (1e-3, 1.0, " m/s"),
     "planning.duration_s": (0.0, MAX_PLAN_DURATION_S, " s (0: the shortest under the limits)"),

@@ -2,7 +2,8 @@
 
     python scripts/static_friction.py [--ratios 1,1.1,1.2,1.3,1.5] [-o table.csv]
     python scripts/static_friction.py --simulate [--ratios 1,1.25,1.5] [--materials 1,2,3,4]
-        [--methods AD] [--start docs/pressure_study_results.csv] [--workers 2] -o sim.csv
+        [--methods AD] [--start docs/pressure_study_results.csv | --pressure KPA] [--workers 2]
+        -o sim.csv
 
 r = mu_s / mu_k, k (Table 1) being the kinetic coefficient; no mu_s / mu_k of these fabrics on
 neoprene was found, so r is varied, not chosen.
@@ -17,9 +18,10 @@ away (``dexlift.cell.breakaway``; the scenario's ``simulation.static_friction_ra
 calibrated constants unchanged (their r = 1 fit: for a recalibrated comparison use
 ``scripts/sensitivity.py --static-friction``). For each material, method and r, in the study's
 scenario (planar carrier, 20 links, trial 0's seed, the strip where the path expects it): one
-lift at the method's P_min of ``--start`` (its lift-stage peak force at the sensor, when the
-lying part first broke away, held or not) and that trial's threshold (the least 5 kPa step at
-which it holds, ``grid_threshold_kpa`` from that P_min).
+lift at the method's P_min of ``--start``, or at ``--pressure`` (its lift-stage peak force at
+the sensor, when the lying part first broke away, held or not), and that trial's threshold (the
+least 5 kPa step at which it holds, ``grid_threshold_kpa`` from there); ``--breakaway-mm-s``
+repeats each case at several breakaway speeds (``simulation.breakaway_speed_m_per_s``).
 """
 
 from __future__ import annotations
@@ -38,17 +40,23 @@ from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.quasi_static import static_friction_table
 from dexlift.cell.scenario import load_scenario
-from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
+from dexlift.cell.scenario_settings import (
+    BREAKAWAY_SPEED_RANGE_M_PER_S,
+    PRESSURE_RANGE_KPA,
+    STATIC_FRICTION_RATIO_RANGE,
+)
 from dexlift.cell.study_trials import nominal_path, outcome
 
 DEFAULT_START = Path(__file__).resolve().parents[1] / "docs" / "pressure_study_results.csv"
 """The shipped study's table: each search starts at its P_min."""
 
 
-def one_case(job: tuple[int, str, float, float]) -> dict:
-    """One (material, method, r, start kPa): the lift at the start pressure and the threshold."""
-    n, method, ratio, start = job
-    sc = load_scenario(name="study").with_simulation(static_friction_ratio=ratio)
+def one_case(job: tuple[int, str, float, float, float]) -> dict:
+    """One (material, method, r, breakaway speed m/s, start kPa): the lift at the start
+    pressure and the threshold."""
+    n, method, ratio, v_b, start = job
+    sc = load_scenario(name="study").with_simulation(static_friction_ratio=ratio,
+                                                     breakaway_speed_m_per_s=v_b)
     path = nominal_path(sc, n, method, 0.0)
     opts = LiftOptions(stop_when_dropped=True, visuals=False)
 
@@ -68,23 +76,39 @@ def one_case(job: tuple[int, str, float, float]) -> dict:
 
     held_at, lost_in = outcome(first)
     return {"material": n, "method": method, "static_friction_ratio": ratio,
-            "pressure_kpa": start, "held": held_at, "lost_in": lost_in,
+            "breakaway_speed_m_per_s": v_b, "pressure_kpa": start, "held": held_at,
+            "lost_in": lost_in,
             "lift_peak_N": float(lift["F_N"].max()) if len(lift) else math.nan,
             "t_breakaway_s": first.meta["t_breakaway_s"],
             "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}
 
 
-def _ratios(text: str, *, first_one: bool) -> list[float]:
-    lo, hi = STATIC_FRICTION_RATIO_RANGE
+def _ratios(text: str, *, simulated: bool) -> list[float]:
+    """The quasi-static table takes any r >= 1, starting with 1; the simulation r in
+    ``STATIC_FRICTION_RATIO_RANGE``."""
+    lo, hi = STATIC_FRICTION_RATIO_RANGE if simulated else (1.0, math.inf)
     try:
         ratios = [float(x) for x in text.split(",")]
-        if not ratios or any(not lo <= r <= hi for r in ratios) or (first_one and ratios[0] != 1):
+        if not ratios or any(not lo <= r <= hi for r in ratios) or (
+                not simulated and ratios[0] != 1.0):
             raise ValueError
     except ValueError:
-        start = "starting with 1, " if first_one else ""
-        raise BadFlagError(f"--ratios: expected numbers in [{lo:g}, {hi:g}], {start}"
-                           f"comma-separated, got {text!r}") from None
+        want = f"in [{lo:g}, {hi:g}]" if simulated else ">= 1, starting with 1,"
+        raise BadFlagError(f"--ratios: expected numbers {want} comma-separated, got "
+                           f"{text!r}") from None
     return ratios
+
+
+def _speeds(text: str) -> list[float]:
+    lo, hi = BREAKAWAY_SPEED_RANGE_M_PER_S
+    try:
+        speeds = [float(x) * 1e-3 for x in text.split(",")]
+        if not speeds or any(not lo <= v <= hi for v in speeds):
+            raise ValueError
+    except ValueError:
+        raise BadFlagError(f"--breakaway-mm-s: expected speeds in [{lo * 1e3:g}, {hi * 1e3:g}] "
+                           f"mm/s, comma-separated, got {text!r}") from None
+    return speeds
 
 
 def _starts(path: Path) -> dict[tuple[int, str], float]:
@@ -96,17 +120,31 @@ def _starts(path: Path) -> dict[tuple[int, str], float]:
         raise BadFlagError(f"--start: cannot read a study's results from {path}: {err}") from None
 
 
+SIMULATE_ONLY = ("materials", "methods", "start", "pressure", "workers", "breakaway_mm_s")
+"""The flags that mean something only with --simulate."""
+
+
 def simulate(args) -> pd.DataFrame:
-    ratios = _ratios(args.ratios or "1,1.25,1.5", first_one=False)
-    materials, methods = material_method_lists(args.materials, args.methods)
+    ratios = _ratios(args.ratios or "1,1.25,1.5", simulated=True)
+    speeds = _speeds(args.breakaway_mm_s or "2")
+    materials, methods = material_method_lists(args.materials or "1,2,3,4", args.methods or "AD")
+    args.workers = 2 if args.workers is None else args.workers
     if args.workers < 1:
         raise BadFlagError(f"--workers: expected 1 or more, got {args.workers}")
-    start = _starts(args.start)
+    if args.pressure is not None:
+        lo, hi = PRESSURE_RANGE_KPA
+        if not lo < args.pressure <= hi:
+            raise BadFlagError(f"--pressure: expected a pressure in ({lo:g}, {hi:g}] kPa, got "
+                               f"{args.pressure:g}")
+        start = {(n, m): args.pressure for n in materials for m in methods}
+    else:
+        start = _starts(args.start or DEFAULT_START)
     missing = [(n, m) for n in materials for m in methods if (n, m) not in start]
     if missing:
         raise BadFlagError(f"--start: {args.start} has no P_min for material {missing[0][0]}, "
                            f"method {missing[0][1]}")
-    jobs = [(n, m, r, start[(n, m)]) for n in materials for m in methods for r in ratios]
+    jobs = [(n, m, r, v, start[(n, m)]) for n in materials for m in methods for r in ratios
+            for v in speeds]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         return pd.DataFrame(list(pool.map(one_case, jobs)))
 
@@ -117,19 +155,30 @@ def main() -> int:
                     help="mu_s / mu_k values, comma-separated, each in [1, 1.9] (default "
                          "1,1.1,1.2,1.3,1.5; with --simulate 1,1.25,1.5)")
     ap.add_argument("--simulate", action="store_true", help="simulate (module docstring)")
-    ap.add_argument("--materials", default="1,2,3,4", help="with --simulate")
-    ap.add_argument("--methods", default="AD", help="with --simulate")
-    ap.add_argument("--start", type=Path, default=DEFAULT_START,
-                    help="with --simulate: a study's results.csv (each method's P_min)")
-    ap.add_argument("--workers", type=int, default=2, help="with --simulate")
+    ap.add_argument("--materials", default=None, help="with --simulate (default 1,2,3,4)")
+    ap.add_argument("--methods", default=None, help="with --simulate (default AD)")
+    ap.add_argument("--start", type=Path, default=None,
+                    help="with --simulate: a study's results.csv (each method's P_min; "
+                         "default docs/pressure_study_results.csv)")
+    ap.add_argument("--breakaway-mm-s", default=None,
+                    help="with --simulate: breakaway speeds (mm/s), comma-separated "
+                         "(default 2, the scenario's)")
+    ap.add_argument("--pressure", type=float, default=None, metavar="KPA",
+                    help="with --simulate: lift every case at this pressure (and start its "
+                         "threshold search there) instead of --start's P_min")
+    ap.add_argument("--workers", type=int, default=None, help="with --simulate (default 2)")
     ap.add_argument("-o", "--output", type=Path, default=None)
     args = ap.parse_args()
     try:
         if args.simulate:
             df = simulate(args)
         else:
+            given = [f for f in SIMULATE_ONLY if getattr(args, f) is not None]
+            if given:
+                flag = "--" + given[0].replace("_", "-")
+                raise BadFlagError(f"{flag}: only with --simulate")
             df = static_friction_table(_ratios(args.ratios or "1,1.1,1.2,1.3,1.5",
-                                               first_one=True))
+                                               simulated=False))
     except BadFlagError as err:
         print(err, file=sys.stderr)
         return 2

@@ -26,10 +26,12 @@ def test_every_script_has_help(name):
 @pytest.mark.parametrize("script, args, flag", [
     ("static_friction.py", ["--ratios", "0.5"], "--ratios"),
     ("static_friction.py", ["--ratios", "1,x"], "--ratios"),
-    ("static_friction.py", ["--ratios", "1,2.5"], "--ratios"),
+    ("static_friction.py", ["--materials", "1"], "--materials"),
+    ("static_friction.py", ["--simulate", "--breakaway-mm-s", "0.1"], "--breakaway-mm-s"),
     ("static_friction.py", ["--simulate", "--ratios", "2.5"], "--ratios"),
     ("static_friction.py", ["--simulate", "--materials", "7"], "--materials"),
     ("static_friction.py", ["--simulate", "--workers", "0"], "--workers"),
+    ("static_friction.py", ["--simulate", "--pressure", "-5"], "--pressure"),
     ("static_friction.py", ["--simulate", "--start", "/nonexistent/results.csv"], "--start"),
     ("sensitivity.py", ["--only", "--static-friction", "2.5", "-o", "/tmp/never.csv"],
      "--static-friction"),
