@@ -11,9 +11,11 @@ Usage: python scripts/bench_pressure.py [--quick] [--workers 1 2] [--model plana
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
+from dexlift.cell.cli.common import BadFlagError, material_method_lists
 from dexlift.cell.cli.progress import bar
 from dexlift.cell.executors import make_executor
 from dexlift.cell.pressure_study import run_study, study_specs
@@ -48,10 +50,16 @@ def main() -> None:
     ap.add_argument("--methods", default=None, help="e.g. CD (default: all, or --quick's)")
     args = ap.parse_args()
     materials, methods = ([1, 2], ["A", "D"]) if args.quick else ([1, 2, 3, 4], list("ABCD"))
-    if args.materials:
-        materials = [int(n) for n in args.materials.split(",")]
-    if args.methods:
-        methods = list(args.methods)
+    try:
+        if args.materials or args.methods:
+            materials, methods = material_method_lists(
+                args.materials or ",".join(map(str, materials)), args.methods or "".join(methods))
+        if any(w < 1 for w in args.workers) or args.trials < 1:
+            raise BadFlagError(f"--workers and --trials: expected 1 or more, got "
+                               f"{args.workers} and {args.trials}")
+    except BadFlagError as err:
+        print(err, file=sys.stderr)
+        sys.exit(2)
     scenario = load_scenario(name="study")
     if args.compare_reruns:
         compare_reruns(scenario, materials, methods, args)
