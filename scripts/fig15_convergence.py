@@ -2,7 +2,7 @@
 
     python scripts/fig15_convergence.py --pressures 155,150,135,135 [--links 20]
                                         [--steps 0.001,0.0005] [--workers 2] [-o DIR]
-                                        [--cell-pmin]
+                                        [--cell-pmin] [--static-friction R]
 
 Runs methods A-D in the cell (the robot follows its verified plan) at the given pressures
 (kPa, A to D: each method's simulated P_min from the study), at the plant time step ``--steps``'
@@ -46,14 +46,17 @@ from dexlift.cell.lift_sim import LiftOptions
 from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.samples import SimulationDivergedError
 from dexlift.cell.scenario import load_scenario
+from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
 from dexlift.planning.materials import material
 from dexlift.planning.methods import METHODS
 
 MATERIAL = 4
 
 
-def one(method: str, pressure_kpa: float, time_step_s: float, links: int) -> pd.DataFrame:
-    sc = load_scenario(name="default").with_simulation(num_links=links)
+def one(method: str, pressure_kpa: float, time_step_s: float, links: int,
+        static_friction_ratio: float = 1.0) -> pd.DataFrame:
+    sc = load_scenario(name="default").with_simulation(
+        num_links=links, static_friction_ratio=static_friction_ratio)
     sc = dataclasses.replace(sc, material=MATERIAL).with_plant_config(time_step=time_step_s)
     r = simulate_cell_lift(scenario=sc, material=material(MATERIAL), method=method,
                            pressure_kpa=pressure_kpa, options=LiftOptions(log_grip=True))
@@ -92,6 +95,9 @@ def main() -> int:
                     help="coarse,fine plant time steps (s), default 0.002,0.001")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("-o", "--output-dir", type=Path)
+    ap.add_argument("--static-friction", type=float, default=1.0, metavar="R",
+                    help="mu_s / mu_k of the lying strip on the covering (dexlift.cell."
+                         "breakaway; default 1: one coefficient, as the study)")
     ap.add_argument("--cell-pmin", action="store_true",
                     help="run each method at its own P_min in the cell, searched from "
                          "--pressures on the 5 kPa grid (module docstring)")
@@ -102,6 +108,10 @@ def main() -> int:
         print(f"--pressures: {err}", file=sys.stderr)
         return 2
     bad, (coarse, fine) = _checked_steps_and_workers(args)
+    lo, hi = STATIC_FRICTION_RATIO_RANGE
+    if not bad and not lo <= args.static_friction <= hi:
+        bad = (f"--static-friction: expected a ratio in [{lo:g}, {hi:g}], got "
+               f"{args.static_friction:g}")
     if bad:
         print(bad, file=sys.stderr)
         return 2
@@ -110,7 +120,8 @@ def main() -> int:
     else:
         jobs = [(m, dt) for dt in (coarse, fine) for m in METHODS]
         with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links),
+            runs = dict(zip(jobs, pool.map(partial(_run, pressures=pressures, links=args.links,
+                                                   ratio=args.static_friction),
                                            jobs), strict=True))
         probes = []
     failed = {job: r for job, r in runs.items() if isinstance(r, str)}
@@ -160,11 +171,11 @@ def main() -> int:
 
 
 def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int,
-         ) -> pd.DataFrame | str:
+         ratio: float = 1.0) -> pd.DataFrame | str:
     """One run, or the one-line reason it stopped (a diverged run is reported, not drawn)."""
     method, dt = job
     try:
-        return one(method, pressures[method], dt, links)
+        return one(method, pressures[method], dt, links, ratio)
     except SimulationDivergedError as err:
         return f"method {method} at {dt * 1e3:g} ms: {err}"
 
@@ -190,7 +201,7 @@ def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
     step, the P_mins and the probes."""
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         found = dict(zip(METHODS, pool.map(
-            partial(_cell_pmin, steps=steps, links=args.links),
+            partial(_cell_pmin, steps=steps, links=args.links, ratio=args.static_friction),
             METHODS, [start[m] for m in METHODS]), strict=True))
     runs, pressures, probes = {}, {}, []
     for m, (p, at_p, log) in found.items():
@@ -207,7 +218,7 @@ def _searched_runs(start: dict[str, float], steps: tuple[float, float], args,
 
 
 def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], links: int,
-               ) -> tuple[float, dict[float, pd.DataFrame | str], list[dict]]:
+               ratio: float = 1.0) -> tuple[float, dict[float, pd.DataFrame | str], list[dict]]:
     """``--cell-pmin``'s search for one method: (its P_min in the cell, the runs at P_min per
     time step, the probes), by ``cell.pressure_study.grid_threshold_kpa`` from ``start_kpa``.
     A probe holds if the lift holds at the coarse step and then at the fine one (a probe that
@@ -220,7 +231,7 @@ def _cell_pmin(method: str, start_kpa: float, *, steps: tuple[float, float], lin
         runs: dict[float, pd.DataFrame | str] = {}
         ok = True
         for dt in steps:
-            r = _run((method, dt), pressures={method: p}, links=links)
+            r = _run((method, dt), pressures={method: p}, links=links, ratio=ratio)
             runs[dt] = r
             ok = not isinstance(r, str) and bool(r["held_at_end"].iloc[0])
             if not ok:

@@ -47,6 +47,8 @@ def test_every_script_has_help(name):
     ("placement_sensitivity.py", ["--workers", "0"], "--workers"),
     ("placement_sensitivity.py", ["--seed", "-1"], "--seed"),
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--workers", "0"], "--workers"),
+    ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--static-friction", "3"],
+     "--static-friction"),
     ("placement_sensitivity.py", ["--dx-mm", "-20"], "--dx-mm"),
     ("placement_sensitivity.py", ["--materials", "0"], "--materials"),
     ("placement_sensitivity.py", ["--methods", "X"], "--methods"),
