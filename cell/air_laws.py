@@ -93,8 +93,8 @@ calibrate`` re-derives them): ``flow_scale`` kappa, the smallest at which method
 lifts material 2 at 105 kPa (D binds in the grasp), and ``rim_opening_weight`` beta, the largest
 at which method A (T1 + G1) still lifts it at 125 kPa (the paper's minimum for A; A binds in the
 lift) with that kappa. They are stored once, in ``CALIBRATION``; none is keyed by material or
-method. The friction of the lying part is Drake's single (kinetic) coefficient: static friction
-is not modelled (Drake's discrete plant ignores mu_static; see docs/simulation.md).
+method. The friction of the lying part on the covering is not an air law: ``cell.breakaway``
+gives it a static and a kinetic coefficient (default: one, r = 1; docs/simulation.md).
 """
 
 from __future__ import annotations

@@ -30,10 +30,11 @@ Assumptions (named):
   is then left as it is (a strip that lands again lands in that state).
 - The breakaway speed v_b (default 2 mm/s, an ESTIMATE) lies above SAP's creep of a sticking
   contact (below 0.5 mm/s at 80 % of the static limit: ``tests/test_breakaway.py``). In T1's
-  lift the lying part sticks and slips: the free end's median speed is a fraction of a mm/s,
-  with bursts of tens of mm/s, so v_b lies inside the motion's own range and the lift-stage
-  peak force depends on it (the stick-slip events differ); docs/results.md reports the
-  thresholds and peaks against v_b.
+  lift the lying part sticks and slips (its free end advances in bursts), so v_b lies inside
+  the motion's own range of speeds and decides which stick-slip events happen: a trial's
+  threshold moves by one or two 5 kPa steps and its lift-stage peak by up to a factor of 2
+  with v_b (docs/results.md reports both against v_b).
+- The lying part sticks at the start (the strip lies at rest).
 - The covering's coefficient is replaced for all its pairs: strip-covering, and also the
   gripper's and the Nano17's with the covering, which never touch in a lift.
 """

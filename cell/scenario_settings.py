@@ -111,9 +111,10 @@ STATIC_FRICTION_RATIO_RANGE = (1.0, 1.9)
 strip's mu_strip = max(k, f) to r k only if r k < 2 mu_strip (``cell.strip.partner_mu``),
 which every r < 2 satisfies (for Table 1's materials k > f, so r >= 2 has none); the range
 stops at 1.9 (an upper bound, not a value from a measurement)."""
-BREAKAWAY_SPEED_RANGE_M_PER_S = (5e-4, 0.02)
-"""Accepted breakaway speeds (m/s): above SAP's creep of a sticking strip (below 0.5 mm/s,
-``tests/test_breakaway.py``), at most 20 mm/s."""
+BREAKAWAY_SPEED_RANGE_M_PER_S = (1e-3, 0.02)
+"""Accepted breakaway speeds (m/s): from 1 mm/s, so that even the re-stick speed (half of it)
+lies above SAP's creep of a sticking strip (below 0.5 mm/s, ``tests/test_breakaway.py``), to
+20 mm/s."""
 
 FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.pressure_kpa": (*PRESSURE_RANGE_KPA, " kPa gauge (the gripper's rated supply)"),

@@ -201,8 +201,9 @@ def test_bad_ratio_and_speed_are_refused() -> None:
 
 def test_t1_drags_the_lying_part_free_t2_keeps_it_sticking() -> None:
     """With mu_s = 1.5 k, the study's material 2 at 150 kPa (held by both): T1 (method A) breaks
-    the lying part away once its lift has begun (the paper's drag), T2 (method D) never (its path
-    keeps the lying part at rest, so the static coefficient is never reached)."""
+    the lying part away once its lift has begun (the paper's drag), T2 (method D) not at all on
+    this material (its path keeps the lying part at rest in the lift, so the static coefficient
+    is not reached; on material 4 its grasp can jerk it free once, docs/results.md)."""
     from dexlift.cell.lift_sim import simulate_lift
     from dexlift.cell.scenario import load_scenario
 
