@@ -40,7 +40,8 @@ LAYERS: list[tuple[str, list[str]]] = [
         "dexlift.planning.segment_kto",
     ]),
     ("simulation", [
-        "dexlift.cell.rig", "dexlift.cell.grip_log", "dexlift.cell.carriers",
+        "dexlift.cell.rig", "dexlift.cell.breakaway", "dexlift.cell.grip_log",
+        "dexlift.cell.carriers",
         "dexlift.cell.robot_carrier",
         "dexlift.cell.schedule", "dexlift.cell.judge", "dexlift.cell.samples",
         "dexlift.cell.kernel", "dexlift.cell.lift_result", "dexlift.cell.lift_sim",
