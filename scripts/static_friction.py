@@ -51,9 +51,10 @@ DEFAULT_START = Path(__file__).resolve().parents[1] / "docs" / "pressure_study_r
 """The shipped study's table: each search starts at its P_min."""
 
 
-def one_case(job: tuple[int, str, float, float, float]) -> dict:
+def one_case(job: tuple[int, str, float, float, float]) -> tuple[dict, pd.DataFrame]:
     """One (material, method, r, breakaway speed m/s, start kPa): the lift at the start
-    pressure and the threshold."""
+    pressure and the threshold (a table row), and that lift's samples (t_s, stage, F_N,
+    free_end_x_m)."""
     n, method, ratio, v_b, start = job
     sc = load_scenario(name="study").with_simulation(static_friction_ratio=ratio,
                                                      breakaway_speed_m_per_s=v_b)
@@ -75,12 +76,49 @@ def one_case(job: tuple[int, str, float, float, float]) -> dict:
         return outcome(run(p))[0]
 
     held_at, lost_in = outcome(first)
+    samples = first.samples[["t_s", "stage", "F_N", "free_end_x_m"]]
     return {"material": n, "method": method, "static_friction_ratio": ratio,
             "breakaway_speed_m_per_s": v_b, "pressure_kpa": start, "held": held_at,
             "lost_in": lost_in,
             "lift_peak_N": float(lift["F_N"].max()) if len(lift) else math.nan,
             "t_breakaway_s": first.meta["t_breakaway_s"],
-            "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}
+            "threshold_kpa": grid_threshold_kpa(held, start), "probes": len(probes)}, samples
+
+
+def figure(table: pd.DataFrame, runs: list[pd.DataFrame]):
+    """Per (material, method) a column: the lift's |F| at the Nano17 and the free end's
+    travel along the covering against time, one line per (r, breakaway speed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    groups = list(dict.fromkeys(zip(table.material, table.method, strict=True)))
+    fig, axes = plt.subplots(2, len(groups), figsize=(4.8 * len(groups), 6.4), squeeze=False,
+                             sharex="col")
+    for col, (n, method) in enumerate(groups):
+        ax_f, ax_x = axes[0, col], axes[1, col]
+        for row, df in zip(table.itertuples(), runs, strict=True):
+            if (row.material, row.method) != (n, method):
+                continue
+            label = (f"r = {row.static_friction_ratio:g}, v_b {row.breakaway_speed_m_per_s * 1e3:g}"
+                     f" mm/s{'' if row.held else ' (lost)'}")
+            ax_f.plot(df.t_s, df.F_N, lw=0.9, label=label)
+            ax_x.plot(df.t_s, 1e3 * df.free_end_x_m, lw=0.9)
+        first = runs[[(r.material, r.method) for r in table.itertuples()].index((n, method))]
+        lift = first[first.stage == "lift"].t_s
+        for ax in (ax_f, ax_x):
+            ax.axvspan(float(lift.min()), float(lift.max()), color="0.92", zorder=0)
+            ax.grid(alpha=0.3)
+        at = table[(table.material == n) & (table.method == method)].pressure_kpa.iloc[0]
+        ax_f.set_title(f"material {n}, method {method}, {at:g} kPa")
+        ax_f.legend(fontsize=7)
+        ax_x.set_xlabel("t (s); grey: the lift")
+    axes[0, 0].set_ylabel("|F| at the Nano17 (N, 50 Hz)")
+    axes[1, 0].set_ylabel("free end's travel along the covering (mm)")
+    fig.suptitle("Static friction of the lying part (simulated, planar carrier, 20 links)")
+    fig.tight_layout()
+    return fig
 
 
 def _ratios(text: str, *, simulated: bool) -> list[float]:
@@ -120,11 +158,12 @@ def _starts(path: Path) -> dict[tuple[int, str], float]:
         raise BadFlagError(f"--start: cannot read a study's results from {path}: {err}") from None
 
 
-SIMULATE_ONLY = ("materials", "methods", "start", "pressure", "workers", "breakaway_mm_s")
+SIMULATE_ONLY = ("materials", "methods", "start", "pressure", "workers", "breakaway_mm_s",
+                 "figure")
 """The flags that mean something only with --simulate."""
 
 
-def simulate(args) -> pd.DataFrame:
+def simulate(args) -> tuple[pd.DataFrame, list[pd.DataFrame]]:
     ratios = _ratios(args.ratios or "1,1.25,1.5", simulated=True)
     speeds = _speeds(args.breakaway_mm_s or "2")
     materials, methods = material_method_lists(args.materials or "1,2,3,4", args.methods or "AD")
@@ -146,7 +185,8 @@ def simulate(args) -> pd.DataFrame:
     jobs = [(n, m, r, v, start[(n, m)]) for n in materials for m in methods for r in ratios
             for v in speeds]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        return pd.DataFrame(list(pool.map(one_case, jobs)))
+        done = list(pool.map(one_case, jobs))
+    return pd.DataFrame([row for row, _ in done]), [samples for _, samples in done]
 
 
 def main() -> int:
@@ -168,10 +208,14 @@ def main() -> int:
                          "threshold search there) instead of --start's P_min")
     ap.add_argument("--workers", type=int, default=None, help="with --simulate (default 2)")
     ap.add_argument("-o", "--output", type=Path, default=None)
+    ap.add_argument("--figure", type=Path, default=None,
+                    help="with --simulate: also draw each case's lift (|F|, the free end's "
+                         "travel) into this PNG")
     args = ap.parse_args()
     try:
+        runs: list[pd.DataFrame] = []
         if args.simulate:
-            df = simulate(args)
+            df, runs = simulate(args)
         else:
             given = [f for f in SIMULATE_ONLY if getattr(args, f) is not None]
             if given:
@@ -186,6 +230,9 @@ def main() -> int:
         print(df.round(3).to_string(index=False))
     if args.output is not None:
         write_with(args.output, lambda tmp: df.to_csv(tmp, index=False, float_format="%.6g"))
+    if args.figure is not None:
+        fig = figure(df, runs)
+        write_with(args.figure, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     return 0
 
 
