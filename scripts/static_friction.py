@@ -107,6 +107,11 @@ def figure(table: pd.DataFrame, runs: list[pd.DataFrame]):
             ax_x.plot(df.t_s, 1e3 * df.free_end_x_m, lw=0.9)
         first = runs[[(r.material, r.method) for r in table.itertuples()].index((n, method))]
         lift = first[first.stage == "lift"].t_s
+        # the tare's step at t = 0 would set the scale: the lift's largest |F| sets it
+        top = max(float(df.F_N[df.stage == "lift"].max()) for row, df in
+                  zip(table.itertuples(), runs, strict=True) if (row.material, row.method)
+                  == (n, method))
+        ax_f.set_ylim(0.0, 1.25 * top)
         for ax in (ax_f, ax_x):
             ax.axvspan(float(lift.min()), float(lift.max()), color="0.92", zorder=0)
             ax.grid(alpha=0.3)
