@@ -75,8 +75,8 @@ class Switch:
 class LyingFriction:
     """The stick/slide state of K rigs' lying parts (module docstring); ``update`` switches.
 
-    Build it with ``for_rigs``; call ``start`` once on the initialised root context, then
-    ``update`` every ``FRICTION_CHECK_PERIOD_S``.
+    Build it with ``for_rigs``; call ``start`` once on the run's root context (before the
+    simulator is initialised), then ``update`` every ``FRICTION_CHECK_PERIOD_S``.
     """
 
     plant: MultibodyPlant
@@ -124,12 +124,11 @@ class LyingFriction:
                    stiffness_N_per_m=stiffness_N_per_m)
 
     def start(self, root: Context) -> None:
-        """Every lying part sticking (the covering at mu_s), at the run's start."""
-        self.sticking = [False] * len(self.strips)
+        """Every lying part sticking (the covering at mu_s), at the run's start; no switches."""
+        self.sticking = [True] * len(self.strips)
         self.switches = []
         for i in range(len(self.strips)):
-            self._set(root, i, sticking=True)
-        self.switches = []
+            self._apply(root, i)
 
     def free_end_speed_m_per_s(self, root: Context, i: int) -> float:
         """|v| of rig i's free end along x_S (m/s)."""
@@ -156,14 +155,18 @@ class LyingFriction:
                 self._set(root, i, sticking=True)
 
     def _set(self, root: Context, i: int, *, sticking: bool) -> None:
-        mu = self.mu_covering_static[i] if sticking else self.mu_covering_kinetic[i]
+        self.sticking[i] = sticking
+        self._apply(root, i)
+        self.switches.append(Switch(rig=i, t_s=root.get_time(), sticking=sticking))
+
+    def _apply(self, root: Context, i: int) -> None:
+        """Rig i's covering at mu_s or mu_k as its state says (in the running context)."""
+        mu = self.mu_covering_static[i] if self.sticking[i] else self.mu_covering_kinetic[i]
         props = contact_properties(mu, point_stiffness_N_per_m=self.stiffness_N_per_m)
         sg_context = self.scene_graph.GetMyMutableContextFromRoot(root)
         for gid in self.covering_ids[i]:
             self.scene_graph.AssignRole(sg_context, self.plant.get_source_id(), gid, props,
                                         RoleAssign.kReplace)
-        self.sticking[i] = sticking
-        self.switches.append(Switch(rig=i, t_s=root.get_time(), sticking=sticking))
 
 
 def first_breakaway_s(lying: LyingFriction | None, rig: int = 0) -> float:
