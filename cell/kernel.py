@@ -39,6 +39,7 @@ from dexlift.cell.judge import held_now
 from dexlift.cell.pneumatic import PneumaticConstants, PneumaticGripper
 from dexlift.cell.rig import COVERING_STIFFNESS_N_PER_M, Rig
 from dexlift.cell.samples import SimulationDivergedError
+from dexlift.cell.scenario_settings import SimulationSettings
 from dexlift.cell.schedule import TcpSchedule
 from dexlift.cell.strip import Strip
 from dexlift.planning.methods import Method
@@ -281,8 +282,8 @@ class RunRequest:
     """Also log the sensor rig's grip forces (``cell.grip_log``)."""
     static_friction_ratio: float = 1.0
     """mu_s / mu_k of the strips on their coverings (1: one coefficient; ``cell.breakaway``)."""
-    breakaway_speed_m_per_s: float = 0.002
-    """The lying part's breakaway speed (``cell.breakaway``)."""
+    breakaway_speed_m_per_s: float = SimulationSettings.breakaway_speed_m_per_s
+    """The lying part's breakaway speed (``cell.breakaway``; the scenario's default)."""
 
 
 def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,

@@ -39,6 +39,7 @@ from scipy.signal import butter, lfilter
 
 from dexlift.cell.air_plots import holding_margin_figure
 from dexlift.cell.cell_sim import simulate_cell_lift
+from dexlift.cell.cli.common import BadFlagError, checked_static_friction_ratio
 from dexlift.cell.cli.simulate_cmd import method_pressures
 from dexlift.cell.force_plots import fig15_force_profiles
 from dexlift.cell.io import write_with
@@ -46,7 +47,6 @@ from dexlift.cell.lift_sim import LiftOptions
 from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.samples import SimulationDivergedError
 from dexlift.cell.scenario import load_scenario
-from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
 from dexlift.planning.materials import material
 from dexlift.planning.methods import METHODS
 
@@ -108,10 +108,6 @@ def main() -> int:
         print(f"--pressures: {err}", file=sys.stderr)
         return 2
     bad, (coarse, fine) = _checked_steps_and_workers(args)
-    lo, hi = STATIC_FRICTION_RATIO_RANGE
-    if not bad and not lo <= args.static_friction <= hi:
-        bad = (f"--static-friction: expected a ratio in [{lo:g}, {hi:g}], got "
-               f"{args.static_friction:g}")
     if bad:
         print(bad, file=sys.stderr)
         return 2
@@ -182,7 +178,7 @@ def _run(job: tuple[str, float], *, pressures: dict[str, float], links: int,
 
 def _checked_steps_and_workers(args) -> tuple[str, tuple[float, float]]:
     """("", (coarse, fine)) from --steps, or (the one-line error, (nan, nan)) for a bad
-    --workers or --steps."""
+    --workers, --steps or --static-friction."""
     if args.workers < 1:
         return f"--workers: expected 1 or more, got {args.workers}", (math.nan, math.nan)
     try:
@@ -192,6 +188,10 @@ def _checked_steps_and_workers(args) -> tuple[str, tuple[float, float]]:
     except ValueError:
         return (f"--steps: expected coarse,fine (s) with 0 < fine < coarse <= 0.01, got "
                 f"{args.steps!r}"), (math.nan, math.nan)
+    try:
+        checked_static_friction_ratio("--static-friction", args.static_friction)
+    except BadFlagError as err:
+        return str(err), (math.nan, math.nan)
     return "", (coarse, fine)
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from dexlift.cell.cli.common import BadFlagError, material_method_lists
+from dexlift.cell.cli.common import BadFlagError, material_method_lists, study_p_min_kpa
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
@@ -110,16 +110,8 @@ def _parse(args) -> tuple[list[int], list[str], list[float], dict]:
         raise BadFlagError(f"--workers: expected 1 or more, got {args.workers}")
     if not 0 <= args.seed <= SEED_RANGE[1]:
         raise BadFlagError(f"--seed: expected 0-{SEED_RANGE[1]}, got {args.seed}")
-    start: dict = {}
-    if args.start is not None:
-        try:
-            for r in pd.read_csv(args.start).itertuples():
-                p = float(r.p_min_kpa)
-                if math.isfinite(p) and p > 0.0:  # a search without an answer: the default
-                    start[(int(r.material), str(r.method))] = p
-        except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
-            raise BadFlagError(f"--start: cannot read a study's results from {args.start}: "
-                                 f"{err}") from None
+    # a search without an answer in --start starts at the default
+    start = {} if args.start is None else study_p_min_kpa(args.start)
     return materials, methods, dxs, start
 
 

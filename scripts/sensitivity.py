@@ -17,9 +17,9 @@ import argparse
 import sys
 from pathlib import Path
 
+from dexlift.cell.cli.common import BadFlagError, checked_static_friction_ratio
 from dexlift.cell.executors import make_executor
 from dexlift.cell.io import write_with
-from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
 from dexlift.cell.sensitivity import ESTIMATES, sensitivity_table
 
 
@@ -35,11 +35,11 @@ def main() -> int:
                          "others")
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args()
-    lo, hi = STATIC_FRICTION_RATIO_RANGE
-    bad = [r for r in args.static_friction if not lo <= r <= hi]
-    if bad:
-        print(f"sensitivity.py: error: --static-friction: each R must be in [{lo:g}, {hi:g}], "
-              f"got {bad[0]:g}", file=sys.stderr)
+    try:
+        for r in args.static_friction:
+            checked_static_friction_ratio("--static-friction", r)
+    except BadFlagError as err:
+        print(f"sensitivity.py: error: {err}", file=sys.stderr)
         return 2
 
     def show(table) -> None:

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from dexlift.cell.cli.common import BadFlagError, material_method_lists
+from dexlift.cell.cli.common import BadFlagError, material_method_lists, study_p_min_kpa
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
@@ -154,15 +154,6 @@ def _speeds(text: str) -> list[float]:
     return speeds
 
 
-def _starts(path: Path) -> dict[tuple[int, str], float]:
-    try:
-        return {(int(r.material), str(r.method)): float(r.p_min_kpa)
-                for r in pd.read_csv(path).itertuples()
-                if math.isfinite(float(r.p_min_kpa)) and float(r.p_min_kpa) > 0.0}
-    except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
-        raise BadFlagError(f"--start: cannot read a study's results from {path}: {err}") from None
-
-
 SIMULATE_ONLY = ("materials", "methods", "start", "pressure", "workers", "breakaway_mm_s",
                  "figure")
 """The flags that mean something only with --simulate."""
@@ -182,7 +173,7 @@ def simulate(args) -> tuple[pd.DataFrame, list[pd.DataFrame]]:
                                f"{args.pressure:g}")
         start = {(n, m): args.pressure for n in materials for m in methods}
     else:
-        start = _starts(args.start or DEFAULT_START)
+        start = study_p_min_kpa(args.start or DEFAULT_START)
     missing = [(n, m) for n in materials for m in methods if (n, m) not in start]
     if missing:
         raise BadFlagError(f"--start: {args.start} has no P_min for material {missing[0][0]}, "

@@ -17,6 +17,7 @@ from dexlift.cell.scenario_settings import (
     LINKS_RANGE,
     PRESSURE_RANGE_KPA,
     SEED_RANGE,
+    STATIC_FRICTION_RATIO_RANGE,
     STEP_RANGE_M,
 )
 from dexlift.planning.errors import InputError
@@ -52,6 +53,30 @@ def material_method_lists(materials: str, methods: str) -> tuple[list[int], list
     if not methods or not set(methods) <= set("ABCD"):
         raise BadFlagError(f"--methods: expected letters from ABCD, got {methods!r}")
     return numbers, list(methods)
+
+
+def study_p_min_kpa(path: Path, flag: str = "--start") -> dict[tuple[int, str], float]:
+    """Each (material, method)'s P_min (kPa) in a study's results.csv, those without one (not
+    finite or not positive) left out (a script's ``--start``); ``BadFlagError`` if the file
+    cannot be read as one."""
+    import pandas as pd
+
+    try:
+        return {(int(r.material), str(r.method)): float(r.p_min_kpa)
+                for r in pd.read_csv(path).itertuples()
+                if math.isfinite(float(r.p_min_kpa)) and float(r.p_min_kpa) > 0.0}
+    except (OSError, ValueError, AttributeError, pd.errors.ParserError) as err:
+        raise BadFlagError(f"{flag}: cannot read a study's results from {path}: {err}") from None
+
+
+def checked_static_friction_ratio(flag: str, ratio: float) -> float:
+    """``ratio`` (mu_s / mu_k, ``cell.breakaway``) if it lies in the accepted range;
+    ``BadFlagError`` naming ``flag`` otherwise."""
+    lo, hi = STATIC_FRICTION_RATIO_RANGE
+    if not lo <= ratio <= hi:
+        raise BadFlagError(f"{flag}: expected a ratio mu_s / mu_k in [{lo:g}, {hi:g}], got "
+                           f"{ratio:g}")
+    return ratio
 
 
 def check_output_path(flag: str, path: Path | None) -> None:
