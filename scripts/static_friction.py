@@ -93,30 +93,27 @@ def figure(table: pd.DataFrame, runs: list[pd.DataFrame]):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    groups = list(dict.fromkeys(zip(table.material, table.method, strict=True)))
-    fig, axes = plt.subplots(2, len(groups), figsize=(4.8 * len(groups), 6.4), squeeze=False,
+    cases: dict[tuple[int, str], list] = {}  # (material, method): [(row, samples)]
+    for row, df in zip(table.itertuples(), runs, strict=True):
+        cases.setdefault((row.material, row.method), []).append((row, df))
+    fig, axes = plt.subplots(2, len(cases), figsize=(4.8 * len(cases), 6.4), squeeze=False,
                              sharex="col")
-    for col, (n, method) in enumerate(groups):
+    for col, ((n, method), group) in enumerate(cases.items()):
         ax_f, ax_x = axes[0, col], axes[1, col]
-        for row, df in zip(table.itertuples(), runs, strict=True):
-            if (row.material, row.method) != (n, method):
-                continue
+        for row, df in group:
             label = (f"r = {row.static_friction_ratio:g}, v_b {row.breakaway_speed_m_per_s * 1e3:g}"
                      f" mm/s{'' if row.held else ' (lost)'}")
             ax_f.plot(df.t_s, df.F_N, lw=0.9, label=label)
             ax_x.plot(df.t_s, 1e3 * df.free_end_x_m, lw=0.9)
-        first = runs[[(r.material, r.method) for r in table.itertuples()].index((n, method))]
-        lift = first[first.stage == "lift"].t_s
         # the tare's step at t = 0 would set the scale: the lift's largest |F| sets it
-        top = max(float(df.F_N[df.stage == "lift"].max()) for row, df in
-                  zip(table.itertuples(), runs, strict=True) if (row.material, row.method)
-                  == (n, method))
-        ax_f.set_ylim(0.0, 1.25 * top)
+        ax_f.set_ylim(0.0, 1.25 * max(float(df.F_N[df.stage == "lift"].max())
+                                      for _, df in group))
+        first = group[0][1]
+        lift = first[first.stage == "lift"].t_s
         for ax in (ax_f, ax_x):
             ax.axvspan(float(lift.min()), float(lift.max()), color="0.92", zorder=0)
             ax.grid(alpha=0.3)
-        at = table[(table.material == n) & (table.method == method)].pressure_kpa.iloc[0]
-        ax_f.set_title(f"material {n}, method {method}, {at:g} kPa")
+        ax_f.set_title(f"material {n}, method {method}, {group[0][0].pressure_kpa:g} kPa")
         ax_f.legend(fontsize=7)
         ax_x.set_xlabel("t (s); grey: the lift")
     axes[0, 0].set_ylabel("|F| at the Nano17 (N, 50 Hz)")
