@@ -14,13 +14,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.geometry import SceneGraph
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import RevoluteJoint
+from pydrake.multibody.tree import MultibodyConstraintId, RevoluteJoint
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, DiagramBuilder, EventStatus
 from pydrake.systems.primitives import (
@@ -35,6 +36,7 @@ from dexlift.cell.breakaway import FRICTION_CHECK_PERIOD_S, LyingFriction
 from dexlift.cell.carriers import CarrierMotion
 from dexlift.cell.ft_sensor import Nano17Sensor
 from dexlift.cell.grip_log import GripLogger
+from dexlift.cell.grip_stiction import GripStiction
 from dexlift.cell.judge import held_now
 from dexlift.cell.parking import LostStripParking
 from dexlift.cell.pneumatic import PneumaticConstants, PneumaticGripper
@@ -100,6 +102,8 @@ class KernelRun:
     lying: LyingFriction | None = None
     """The lying parts' static/kinetic friction and its switches (None: one coefficient)."""
     t_parked_s: tuple[float | None, ...] = ()
+    grip: GripStiction | None = None
+    """The strips' grip ties and their events (None: no grip stiction)."""
 
 
 def classic_tcp_in_gripper(plant: MultibodyPlant, rig: Rig) -> RigidTransform:
@@ -147,7 +151,8 @@ def run_checking_drops(simulator: Simulator, schedule: TcpSchedule,
                        held: Callable[[], list[bool]] | None,
                        progress: Callable[[float, float], None] | None = None,
                        lying: LyingFriction | None = None,
-                       after_check: Callable[[], bool] | None = None) -> float | None:
+                       after_check: Callable[[], bool] | None = None,
+                       grip: GripStiction | None = None) -> float | None:
     """Advances an initialised simulator to the schedule's end. With ``held`` (whether each
     strip is held now), it checks every ``CHECK_PERIOD_S`` and stops once every strip is
     lost: not held after having been held, or not held once the lift has begun. Returns that
@@ -158,16 +163,18 @@ def run_checking_drops(simulator: Simulator, schedule: TcpSchedule,
     times whether or not the run checks for drops. ``after_check()``, if given, replaces
     ``held`` as the stop rule: called every ``CHECK_PERIOD_S``, the run stops when it returns
     True (``run_rigs`` parks a batch's lost strips there and stops once all are parked).
+    With ``grip`` (started), its ``update`` runs every ``FRICTION_CHECK_PERIOD_S`` too.
 
     Raises:
         SimulationDivergedError: the monitor saw a blow-up, or the contact solver failed.
     """
     root = simulator.get_context()
     try:
-        if held is None and progress is None and lying is None and after_check is None:
+        if (held is None and progress is None and lying is None and after_check is None
+                and grip is None):
             simulator.AdvanceTo(schedule.t_end_s)
             return None
-        return _advance_in_checks(simulator, schedule, held, progress, lying, after_check)
+        return _advance_in_checks(simulator, schedule, held, progress, lying, after_check, grip)
     except RuntimeError as err:
         if isinstance(err, SimulationDivergedError):
             raise
@@ -179,11 +186,13 @@ def _advance_in_checks(simulator: Simulator, schedule: TcpSchedule,
                        held: Callable[[], list[bool]] | None,
                        progress: Callable[[float, float], None] | None,
                        lying: LyingFriction | None,
-                       after_check: Callable[[], bool] | None = None) -> float | None:
+                       after_check: Callable[[], bool] | None = None,
+                       grip: GripStiction | None = None) -> float | None:
     held_once: NDArray[np.bool_] | None = None
     lost: NDArray[np.bool_] | None = None
     root = simulator.get_context()
-    dt = CHECK_PERIOD_S if lying is None else FRICTION_CHECK_PERIOD_S
+    fine = lying is not None or grip is not None
+    dt = FRICTION_CHECK_PERIOD_S if fine else CHECK_PERIOD_S
     per_check = round(CHECK_PERIOD_S / dt)
     t, n = 0.0, 0
     while t < schedule.t_end_s - 1e-9:
@@ -192,8 +201,10 @@ def _advance_in_checks(simulator: Simulator, schedule: TcpSchedule,
         simulator.AdvanceTo(t)
         if lying is not None:
             lying.update(root)
-            if n % per_check and t < schedule.t_end_s - 1e-9:
-                continue
+        if grip is not None:
+            grip.update(root)
+        if fine and n % per_check and t < schedule.t_end_s - 1e-9:
+            continue
         if progress is not None:
             progress(t, schedule.t_end_s)
         if after_check is not None:
@@ -349,18 +360,27 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
             breakaway_speed_m_per_s=request.breakaway_speed_m_per_s,
             stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
         lying.start(root)
+    ties = None
+    if all(rig.grip_tie is not None for rig in rigs):
+        ties = GripStiction.for_rigs(plant, strips=[rig.strip for rig in rigs],
+                                     gripper_bodies=[rig.gripper_body for rig in rigs],
+                                     tie_ids=[cast(MultibodyConstraintId, rig.grip_tie)
+                                              for rig in rigs], X_GTc=X_GTc)
+        ties.start(root)
+    elif any(rig.grip_tie is not None for rig in rigs):
+        raise ValueError("either every rig of a run has a grip tie or none has")
     simulator.Initialize()
     radius = request.supply.constants.face_radius_m
     parking = None
     if request.park_lost and request.stop_when_dropped and len(rigs) > 1:
         parking = LostStripParking(plant=plant, root=root, rigs=rigs, log=log_x,
                                    schedule=schedule, X_GTc=X_GTc, period_s=period,
-                                   radius_m=radius, lying=lying)
+                                   radius_m=radius, lying=lying, grip=ties)
     t_stopped = run_checking_drops(simulator, schedule, (lambda: [
         held_now(plant, pc, strip=rig.strip, gripper_body=rig.gripper_body, X_GTc=X_GTc,
                  radius_m=radius) for rig in rigs]) if request.stop_when_dropped and parking is None
-        else None, request.progress, lying, None if parking is None else parking.check)
+        else None, request.progress, lying, None if parking is None else parking.check, ties)
     return KernelRun(root=root, plant=plant, air=air, state_log=log_x, wrench_log=log_f,
                      period_s=period, t_stopped_s=t_stopped, X_GTc=X_GTc, grip_log=grip,
                      lying=lying,
-                     t_parked_s=() if parking is None else tuple(parking.t_parked_s))
+                     t_parked_s=() if parking is None else tuple(parking.t_parked_s), grip=ties)

@@ -117,11 +117,14 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
                 for k in range(len(seeds))]
     builder = DiagramBuilder()
     config = copy.deepcopy(sc.plant_config)
-    config.use_sampled_output_ports = False  # no sensor: nobody reads the plant's outputs
+    # no sensor: nobody reads the plant's outputs but the grip ties, which read its contact
+    # results (sampled, the last step's, rather than solved again at each check)
+    config.use_sampled_output_ports = sim.grip_stiction
     plant, scene_graph, rigs = build_table_rigs(
         builder, plant_config=config, material=material,
         X_WS=placement_X_WS(sc.strip_placement()), num_links=sim.num_links,
-        gripper_name=m.gripper, carriers=carriers, visuals=False)
+        gripper_name=m.gripper, carriers=carriers, visuals=False,
+        grip_stiction=sim.grip_stiction)
     ctx0 = plant.CreateDefaultContext()
     stages = StageTimes(grasp_s=sim.grasp_s, hold_s=sim.hold_s)
     motions = [carrier.motion(plant, rig.carrier, path=path, stages=stages,

@@ -23,6 +23,7 @@ from pydrake.systems.framework import Context
 from pydrake.systems.primitives import VectorLogSink
 
 from dexlift.cell.breakaway import LyingFriction
+from dexlift.cell.grip_stiction import GripStiction
 from dexlift.cell.judge import held_samples
 from dexlift.cell.rig import Rig
 from dexlift.cell.samples import rig_states
@@ -57,11 +58,12 @@ class LostStripParking:
 
     def __init__(self, *, plant: MultibodyPlant, root: Context, rigs: Sequence[Rig],
                  log: VectorLogSink, schedule: TcpSchedule, X_GTc: RigidTransform,
-                 period_s: float, radius_m: float, lying: LyingFriction | None = None) -> None:
+                 period_s: float, radius_m: float, lying: LyingFriction | None = None,
+                 grip: GripStiction | None = None) -> None:
         self._plant, self._root, self._rigs, self._log = plant, root, list(rigs), log
         self._pc = plant.GetMyMutableContextFromRoot(root)
         self._schedule, self._X_GTc = schedule, X_GTc
-        self._period, self._radius, self._lying = period_s, radius_m, lying
+        self._period, self._radius, self._lying, self._grip = period_s, radius_m, lying, grip
         self._rows = 0
         self.t_parked_s: list[float | None] = [None] * len(rigs)
 
@@ -86,6 +88,8 @@ class LostStripParking:
                         self.t_parked_s[k] = float(self._root.get_time())
                         if self._lying is not None:
                             self._lying.exclude(k)
+                        if self._grip is not None:
+                            self._grip.exclude(self._root, k)
         return all(t_p is not None for t_p in self.t_parked_s)
 
 

@@ -30,10 +30,11 @@ from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Meshcat, R
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import Frame, ModelInstanceIndex, RigidBody
+from pydrake.multibody.tree import Frame, ModelInstanceIndex, MultibodyConstraintId, RigidBody
 from pydrake.systems.framework import DiagramBuilder
 
 from dexlift.cell.carriers import Carrier, CarrierHandles
+from dexlift.cell.grip_stiction import add_grip_tie
 from dexlift.cell.scenario import Scenario
 from dexlift.cell.station import Cell, build_cell, idle_arm_locks
 from dexlift.cell.strip import Strip, add_strip, set_friction
@@ -64,6 +65,8 @@ class Rig:
     gripper_body: RigidBody
     table_body: RigidBody
     """The table, whose collision geometry is the covering the strip lies on."""
+    grip_tie: MultibodyConstraintId | None = None
+    """The strip's grip tie (``cell.grip_stiction``), or None (no grip stiction)."""
 
     def tcp_frame(self, plant: MultibodyPlant, tcp: str) -> Frame:
         """The gripper's ``tcp_classic`` or ``tcp_shifted`` frame (after Finalize)."""
@@ -117,10 +120,12 @@ def add_table(plant: MultibodyPlant, parser: Parser, *, X_WS: RigidTransform, le
 
 def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser, *,
                   material: Material, X_WS: RigidTransform, num_links: int, gripper_name: str,
-                  carrier: Carrier, strip_name: str = "strip", visuals: bool = True) -> Rig:
+                  carrier: Carrier, strip_name: str = "strip", visuals: bool = True,
+                  grip_stiction: bool = True) -> Rig:
     """Adds one rig (module docstring) with its table centred under the strip and the
     covering's top at X_WS's height (before Finalize). Several share a plant when the parser
-    renames repeated models and each strip and carrier has its own name."""
+    renames repeated models and each strip and carrier has its own name. ``grip_stiction``
+    adds the strip's grip tie (``cell.grip_stiction``)."""
     table_body = add_table(plant, parser, X_WS=X_WS, length_m=material.length_m,
                            visuals=visuals)
     strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
@@ -134,16 +139,18 @@ def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser
     gripper_body = plant.GetBodyByName("gripper_body", grip)
     apply_strip_friction(plant, scene_graph, strip=strip, table_body=table_body, nano17=nano,
                          gripper_body=gripper_body)
-    return Rig(strip, handles, nano, grip, gripper_body, table_body)
+    tie = add_grip_tie(plant, strip=strip, gripper_body=gripper_body) if grip_stiction else None
+    return Rig(strip, handles, nano, grip, gripper_body, table_body, tie)
 
 
 def build_table_rigs(builder: DiagramBuilder, *, plant_config: MultibodyPlantConfig,
                      material: Material, X_WS: RigidTransform, num_links: int,
                      gripper_name: str, carriers: Sequence[Carrier],
-                     visuals: bool = True) -> tuple[MultibodyPlant, SceneGraph, list[Rig]]:
+                     visuals: bool = True,
+                     grip_stiction: bool = True) -> tuple[MultibodyPlant, SceneGraph, list[Rig]]:
     """K = len(carriers) rigs in one new plant, rig k's strip at X_WS moved k
     ``COPY_SPACING_M`` along y_W; finalised. Rig k's models are named ``strip_k``, ... when
-    K > 1, ``strip``, ... when K = 1."""
+    K > 1, ``strip``, ... when K = 1. ``grip_stiction``: each strip gets its grip tie."""
     plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     parser = Parser(plant)
     parser.package_map().AddPackageXml(str(PACKAGE_XML))
@@ -155,7 +162,8 @@ def build_table_rigs(builder: DiagramBuilder, *, plant_config: MultibodyPlantCon
         rigs.append(add_table_rig(
             plant, scene_graph, parser, material=material, X_WS=X_WSk, num_links=num_links,
             gripper_name=gripper_name, carrier=carrier,
-            strip_name="strip" if len(carriers) == 1 else f"strip_{k}", visuals=visuals))
+            strip_name="strip" if len(carriers) == 1 else f"strip_{k}", visuals=visuals,
+            grip_stiction=grip_stiction))
     plant.Finalize()
     return plant, scene_graph, rigs
 
@@ -209,6 +217,8 @@ def build_cell_rig(builder: DiagramBuilder, *, scenario: Scenario, material: Mat
         table_body = plant.GetBodyByName("table", plant.GetModelInstanceByName("table"))
         apply_strip_friction(plant, scene_graph, strip=strip, table_body=table_body,
                              nano17=nano, gripper_body=gripper_body)
+        if scenario.simulation.grip_stiction:
+            added["tie"] = add_grip_tie(plant, strip=strip, gripper_body=gripper_body)
         if carrier is not None:
             added["handles"] = carrier.add_to_plant(plant, X_WS)
             filter_irrelevant_collisions(plant, scene_graph, strip, scenario.working_arm)
@@ -219,4 +229,4 @@ def build_cell_rig(builder: DiagramBuilder, *, scenario: Scenario, material: Mat
                       meshcat=meshcat)
     handles = added.get("handles") or CarrierHandles(cell.robot, cell.flange_frame)
     return cell, Rig(added["strip"], handles, added["nano"], cell.models["gripper"],
-                     added["gripper_body"], added["table_body"])
+                     added["gripper_body"], added["table_body"], added.get("tie"))

@@ -72,6 +72,10 @@ class SimulationSettings:
             gives; no static coefficient of these fabrics on the neoprene is published.
         breakaway_speed_m_per_s: the free end's speed along the covering above which the
             lying part counts as sliding (m/s; ``cell.breakaway``): an ESTIMATE, 2 mm/s.
+        grip_stiction: the strip sticks on the gripper's grid below Coulomb's limit
+            (``cell.grip_stiction``: a tangential tie that lets go at f N_c), instead of
+            creeping along the face at the contact solver's regularised-friction speed (about
+            0.2-1 mm/s at 2 ms); False is the model before it.
     """
 
     num_links: int = 50
@@ -84,6 +88,7 @@ class SimulationSettings:
     placement_noise_yaw_deg: float = 0.5
     static_friction_ratio: float = 1.0
     breakaway_speed_m_per_s: float = 0.002
+    grip_stiction: bool = True
 
 
 DISCRETE_CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")

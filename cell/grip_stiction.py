@@ -1,0 +1,268 @@
+"""Stiction of the strip on the gripper's grid: the gripped part does not creep below Coulomb's
+limit (issue 13, item 7).
+
+**Why.** Drake's discrete contact (SAP with the ``lagged`` Hunt-Crossley approximation, the
+project's) regularises friction with eps_s = max(v_s, mu R_t n0): R_t = sigma w, with sigma =
+1e-3 fixed in Drake's SapDriver (not a plant setting), w the contact's Delassus estimate and n0
+the previous step's normal impulse, which is N dt. A contact loaded below its friction limit
+slides at v = eps_s f^-1(T / (mu N)) (f(s) = s / sqrt(1 + s^2)), about sigma w dt T for small
+loads: independent of the friction coefficient and of the plant's stiction tolerance (v_s),
+proportional to the time step, and large for the strip's light links (w ~ 1 / m). Measured on
+the study's planar lift (material 3, D, 180 kPa, trial 8, 2 ms): the gripped edge creeps along
+the face at 0.2-0.3 mm/s through the lift and 0.6-1 mm/s in the hold with the grid's friction
+margin f N_c / T_c at 1.3-1.8, 5 mm over the lift (C, the edge's distance from the face's rim,
+is 5 mm), and the strip is lost in the hold; at 1 ms it creeps about half as fast and holds,
+and its threshold falls from 185 to 150-165 kPa; v_s = 1e-5 instead of 1e-4 changes nothing.
+Real fabric on a grid does not creep below the limit: the creep is the discretisation's, and
+it loses strips held by shear (T2's) by time spent, not by load.
+
+**What.** ``GripStiction`` gives each rig a compliant tangential tie between the strip and the
+gripper, a Drake distance constraint (implicit in SAP) between the gripped edge P (the last
+link's far node) and a point Q of the gripper body ``TIE_ARM_M`` from P along the face's x_T,
+fixed where the tie was made, so the tie resists the strip's slide along the face and (to first
+order) nothing else. Every ``FRICTION_CHECK_PERIOD_S`` (10 ms) each rig is checked:
+
+- **tied**: the tie's force F = k (d - d0) + c d_dot (read from the state) is compared with
+  the friction available, f N_c (f: the strip-grid pair's coefficient, N_c: the normal force
+  the grid exerts on the strip, from the plant's contact results); the tie lets go when
+  |F| > f N_c (the strip breaks away and slides against Drake's friction, at its limit), and
+  when N_c = 0 (the strip has left the grid);
+- **untied**: the strip is tied again, at its current place, when it touches the grid
+  (N_c > 0) and slides along the face slower than ``RESTICK_SPEED_M_PER_S``.
+
+Assumptions (named):
+
+- The gripped part moves along the face as one (the strip is inextensible): one tie per strip,
+  and Coulomb's law for the whole grip, |T| <= f N_c, not contact by contact.
+- The tie's stiffness ``TIE_STIFFNESS_N_PER_M`` (500 N/m) is an ESTIMATE: a few tenths of a
+  millimetre of elastic yield at the grip's loads (0.05-0.3 N), the order of a woven fabric's
+  shear compliance on a grid; it is soft enough for SAP's compliant regime, so that its force
+  is k (d - d0) + c d_dot (``tests/test_grip_stiction.py`` checks it against the weight the tie
+  carries). ``TIE_DAMPING_N_S_PER_M`` damps it near critically for a strip of about 10 g.
+- Between a breakaway and the check that sees it the tie holds on for at most 10 ms (as the
+  lying part's static friction, ``cell.breakaway``).
+- One coefficient (Table 1's f) for sticking and sliding on the grid: the static one is not
+  published.
+- The restick speed (1 mm/s) lies above the creep it replaces (0.2-1 mm/s at the grip's loads)
+  only in part: an untied strip creeping slower than it is tied again, which is the point.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import cast
+
+import numpy as np
+from numpy.typing import NDArray
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import ContactResults, DistanceConstraintParams, MultibodyPlant
+from pydrake.multibody.tree import MultibodyConstraintId, RigidBody
+from pydrake.systems.framework import Context
+
+from dexlift.cell.strip import Strip
+
+FloatArray = NDArray[np.float64]
+
+TIE_STIFFNESS_N_PER_M = 500.0
+"""The grip tie's tangential stiffness (N/m): an estimate (module docstring)."""
+TIE_DAMPING_N_S_PER_M = 4.0
+"""The grip tie's damping (N s/m): about critical for a 10 g strip on the 500 N/m tie."""
+TIE_ARM_M = 0.02
+"""Distance from the gripped edge P to the tie's anchor Q along the face (m); the tie then
+acts along the face to first order (a normal offset e tilts it by e / TIE_ARM_M)."""
+RESTICK_SPEED_M_PER_S = 0.001
+"""An untied strip touching the grid is tied again when its edge slides slower than this."""
+
+
+def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
+                 gripper_body: RigidBody) -> MultibodyConstraintId:
+    """The (inactive until tied) distance constraint of one strip's grip tie (before
+    Finalize): the gripped edge node on the strip's last link to a placeholder anchor on the
+    gripper; ``GripStiction`` moves the anchor and switches it."""
+    last = strip.bodies[-1]
+    return plant.AddDistanceConstraint(
+        last, np.array([float(strip.lengths_m[-1]), 0.0, 0.0]), gripper_body,
+        np.zeros(3), TIE_ARM_M, TIE_STIFFNESS_N_PER_M, TIE_DAMPING_N_S_PER_M)
+
+
+@dataclass(frozen=True)
+class TieEvent:
+    """One change of a rig's grip: rig index, time (s), tied or not, the tie's force and the
+    friction available at that moment (N)."""
+
+    rig: int
+    t_s: float
+    tied: bool
+    force_N: float
+    limit_N: float
+
+
+@dataclass
+class GripStiction:
+    """The grip ties of K rigs (module docstring). Build with ``for_rigs``; ``start`` once on
+    the run's root context before the simulator is initialised, then ``update`` every
+    ``FRICTION_CHECK_PERIOD_S``."""
+
+    plant: MultibodyPlant
+    strips: Sequence[Strip]
+    gripper_bodies: Sequence[RigidBody]
+    tie_ids: Sequence[MultibodyConstraintId]
+    friction: Sequence[float]
+    """Each strip's pair coefficient with the grid, f."""
+    x_T_G: FloatArray
+    """The face's x_T in the gripper body frame (the same for every gripper)."""
+    tied: list[bool] = field(default_factory=list)
+    events: list[TieEvent] = field(default_factory=list)
+    excluded: set[int] = field(default_factory=set)
+    """Rigs out of the run (parked strips): untied and never tied again."""
+    _owner_map: dict[tuple[int, int], int] = field(default_factory=dict, repr=False)
+
+    @classmethod
+    def for_rigs(cls, plant: MultibodyPlant, *, strips: Sequence[Strip],
+                 gripper_bodies: Sequence[RigidBody], tie_ids: Sequence[MultibodyConstraintId],
+                 X_GTc: RigidTransform) -> GripStiction:
+        """The ties of K rigs (their strips, grippers and tie constraints, in order)."""
+        if not len(strips) == len(gripper_bodies) == len(tie_ids):
+            raise ValueError("one strip, gripper and tie per rig")
+        f = [2.0 * s.friction.mu_strip * s.friction.mu_gripper
+             / (s.friction.mu_strip + s.friction.mu_gripper) for s in strips]
+        return cls(plant=plant, strips=strips, gripper_bodies=gripper_bodies, tie_ids=tie_ids,
+                   friction=f, x_T_G=X_GTc.rotation().matrix()[:, 0].copy())
+
+    def start(self, root: Context) -> None:
+        """Every tie open (the strips lie on the table, off the grid), no events."""
+        pc = self.plant.GetMyMutableContextFromRoot(root)
+        self.tied = [False] * len(self.strips)
+        self.events = []
+        self.excluded = set()
+        for tie in self.tie_ids:
+            self.plant.SetConstraintActiveStatus(pc, tie, False)
+
+    def exclude(self, root: Context, i: int) -> None:
+        """Rig i is out of the run (its strip parked): its tie opens for good."""
+        if self.tied[i]:
+            self._untie(root, i, force_N=math.nan, limit_N=math.nan)
+        self.excluded.add(i)
+
+    def update(self, root: Context) -> None:
+        """Opens each tie whose force exceeds the friction available (or whose strip left the
+        grid) and ties each strip that touches the grid and slides slowly (module
+        docstring)."""
+        pc = self.plant.GetMyContextFromRoot(root)
+        normal = self.grid_normal_forces_N(pc)
+        for i in range(len(self.strips)):
+            if i in self.excluded:
+                continue
+            limit = self.friction[i] * normal[i]
+            if self.tied[i]:
+                force = self.tie_force_N(pc, i)
+                if normal[i] <= 0.0 or abs(force) > limit:
+                    self._untie(root, i, force_N=force, limit_N=limit)
+            elif normal[i] > 0.0 and abs(self.slide_speed_m_per_s(pc, i)) < RESTICK_SPEED_M_PER_S:
+                self._tie(root, i, limit_N=limit)
+
+    def grid_normal_forces_N(self, pc: Context) -> FloatArray:
+        """N_c of every rig: the normal force its gripper's grid exerts on its strip (N, >= 0;
+        the sum over the point contacts of the force on the strip along the contact normal
+        pointing into the strip)."""
+        results = cast(ContactResults, self.plant.get_contact_results_output_port().Eval(pc))
+        out = np.zeros(len(self.strips))
+        owner = self._owners()
+        for k in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(k)
+            rig = owner.get((int(info.bodyA_index()), int(info.bodyB_index())))
+            if rig is None:
+                continue
+            # f_Bc_W is the force on B, nhat_BA_W points from B into A: the compressive
+            # normal force is -f . nhat whichever of the two is the strip
+            out[rig] += max(0.0, -float(np.dot(info.contact_force(),
+                                               info.point_pair().nhat_BA_W)))
+        return out
+
+    def _owners(self) -> dict[tuple[int, int], int]:
+        """(body A, body B) -> rig, for every strip link / gripper pair (either order)."""
+        if not self._owner_map:
+            for i, (strip, grip) in enumerate(zip(self.strips, self.gripper_bodies, strict=True)):
+                g = int(grip.index())
+                for body in strip.bodies:
+                    self._owner_map[(g, int(body.index()))] = i
+                    self._owner_map[(int(body.index()), g)] = i
+        return self._owner_map
+
+    def _points(self, pc: Context, i: int) -> tuple[FloatArray, FloatArray, FloatArray,
+                                                     FloatArray]:
+        """(p_WP, p_WQ, v_WP, v_WQ): the tie's ends and their velocities in W (Q as a point of
+        the gripper body)."""
+        params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
+        last = self.strips[i].bodies[-1]
+        grip = self.gripper_bodies[i]
+        X_WL = self.plant.EvalBodyPoseInWorld(pc, last)
+        X_WG = self.plant.EvalBodyPoseInWorld(pc, grip)
+        V_WL = self.plant.EvalBodySpatialVelocityInWorld(pc, last)
+        V_WG = self.plant.EvalBodySpatialVelocityInWorld(pc, grip)
+        p_WP = np.asarray(X_WL.multiply(params.p_AP()), dtype=np.float64)
+        p_WQ = np.asarray(X_WG.multiply(params.p_BQ()), dtype=np.float64)
+        v_WP = np.asarray(V_WL.Shift(p_WP - X_WL.translation()).translational(), dtype=np.float64)
+        v_WQ = np.asarray(V_WG.Shift(p_WQ - X_WG.translation()).translational(), dtype=np.float64)
+        return p_WP, p_WQ, v_WP, v_WQ
+
+    def tie_force_N(self, pc: Context, i: int) -> float:
+        """The tie's tension k (d - d0) + c d_dot (N; positive pulls P towards Q)."""
+        params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
+        p_WP, p_WQ, v_WP, v_WQ = self._points(pc, i)
+        r = p_WQ - p_WP
+        d = float(np.linalg.norm(r))
+        d_dot = float(np.dot(r, v_WQ - v_WP)) / max(d, 1e-12)
+        return params.stiffness() * (d - params.distance()) + params.damping() * d_dot
+
+    def slide_speed_m_per_s(self, pc: Context, i: int) -> float:
+        """The gripped edge's speed along the face's x_T relative to the gripper (m/s)."""
+        grip = self.gripper_bodies[i]
+        last = self.strips[i].bodies[-1]
+        X_WG = self.plant.EvalBodyPoseInWorld(pc, grip)
+        X_WL = self.plant.EvalBodyPoseInWorld(pc, last)
+        V_WL = self.plant.EvalBodySpatialVelocityInWorld(pc, last)
+        V_WG = self.plant.EvalBodySpatialVelocityInWorld(pc, grip)
+        p_WP = np.asarray(X_WL.multiply(np.array([float(self.strips[i].lengths_m[-1]), 0.0,
+                                                   0.0])), dtype=np.float64)
+        v_WL = np.asarray(V_WL.Shift(p_WP - X_WL.translation()).translational(), dtype=np.float64)
+        v_WG = np.asarray(V_WG.Shift(p_WP - X_WG.translation()).translational(), dtype=np.float64)
+        v_rel = v_WL - v_WG
+        return float(np.dot(v_rel, X_WG.rotation().matrix() @ self.x_T_G))
+
+    def _tie(self, root: Context, i: int, *, limit_N: float) -> None:
+        """Ties rig i where its strip is now: the anchor Q at TIE_ARM_M from P along x_T."""
+        pc = self.plant.GetMyMutableContextFromRoot(root)
+        last = self.strips[i].bodies[-1]
+        grip = self.gripper_bodies[i]
+        p_LP = np.array([float(self.strips[i].lengths_m[-1]), 0.0, 0.0])
+        X_GW = self.plant.EvalBodyPoseInWorld(pc, grip).inverse()
+        p_GP = X_GW.multiply(self.plant.EvalBodyPoseInWorld(pc, last).multiply(p_LP))
+        params = DistanceConstraintParams(last.index(), p_LP, grip.index(),
+                                          p_GP + TIE_ARM_M * self.x_T_G, TIE_ARM_M,
+                                          TIE_STIFFNESS_N_PER_M, TIE_DAMPING_N_S_PER_M)
+        self.plant.SetDistanceConstraintParams(pc, self.tie_ids[i], params)
+        self.plant.SetConstraintActiveStatus(pc, self.tie_ids[i], True)
+        self.tied[i] = True
+        self.events.append(TieEvent(rig=i, t_s=root.get_time(), tied=True, force_N=0.0,
+                                    limit_N=limit_N))
+
+    def _untie(self, root: Context, i: int, *, force_N: float, limit_N: float) -> None:
+        pc = self.plant.GetMyMutableContextFromRoot(root)
+        self.plant.SetConstraintActiveStatus(pc, self.tie_ids[i], False)
+        self.tied[i] = False
+        self.events.append(TieEvent(rig=i, t_s=root.get_time(), tied=False, force_N=force_N,
+                                    limit_N=limit_N))
+
+
+def breakaways(grip: GripStiction | None, rig: int = 0) -> list[float]:
+    """The times (s) at which rig ``rig``'s grip tie let go (empty: never, or no ties)."""
+    if grip is None:
+        return []
+    return [e.t_s for e in grip.events if e.rig == rig and not e.tied]
+
+
+__all__ = ["RESTICK_SPEED_M_PER_S", "TIE_ARM_M", "TIE_DAMPING_N_S_PER_M",
+           "TIE_STIFFNESS_N_PER_M", "GripStiction", "TieEvent", "add_grip_tie", "breakaways"]

@@ -1,0 +1,119 @@
+"""The strip's stiction on the grid (``cell.grip_stiction``) against Newton and against the
+creep it removes: the study's planar lift of material 3 with method D at 150 kPa, trial 8's
+placement (a T2 lift held by friction on the grid alone, f = 0.35)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+
+from dexlift.cell import kernel, lift_sim
+from dexlift.cell.grip_stiction import TIE_STIFFNESS_N_PER_M, breakaways
+from dexlift.cell.scenario import load_scenario
+from dexlift.cell.study_trials import nominal_path, placement_noise
+
+MATERIAL, METHOD, PRESSURE_KPA, SEED = 3, "D", 150.0, 8
+G_M_PER_S2 = 9.81
+
+
+def _lift(monkeypatch: pytest.MonkeyPatch, *, stiction: bool):
+    base = load_scenario(name="study")
+    sc = dataclasses.replace(base, simulation=dataclasses.replace(
+        base.simulation, grip_stiction=stiction))
+    runs: list = []
+
+    def spy(*args, **kwargs):
+        runs.append(kernel.run_rigs(*args, **kwargs))
+        return runs[-1]
+
+    monkeypatch.setattr(lift_sim, "run_rigs", spy)
+    result = lift_sim.simulate_lift(
+        material=sc.material_of(MATERIAL), method=METHOD, pressure_kpa=PRESSURE_KPA, seed=SEED,
+        scenario=sc, path=nominal_path(sc, MATERIAL, METHOD, placement_noise(sc, SEED)[0]),
+        options=lift_sim.LiftOptions(stop_when_dropped=False, visuals=False))
+    return result, runs[-1]
+
+
+@pytest.fixture(scope="module")
+def lifts():
+    with pytest.MonkeyPatch.context() as mp:
+        tied = _lift(mp, stiction=True)
+        creeping = _lift(mp, stiction=False)
+    return tied, creeping
+
+
+def test_the_tie_carries_what_newton_says(lifts) -> None:
+    """At the end of the hold the strip hangs at rest from the vertical face: the tie's force,
+    the contacts' (grid and covering) and the air's on the strip balance its weight along the
+    vertical (residual within 3 % of m g), and the tie's share is the bulk of the weight."""
+    (result, run), _ = lifts
+    assert result.summary["held"]
+    grip = run.grip
+    assert grip is not None and grip.tied == [True]
+    plant = run.plant
+    pc = plant.GetMyContextFromRoot(run.root)
+    strip = grip.strips[0]
+    weight = float(np.sum(strip.mass_kg)) * G_M_PER_S2
+    # the tie's force on the strip, along P -> Q
+    p_WP, p_WQ, _, _ = grip._points(pc, 0)
+    u = (p_WQ - p_WP) / np.linalg.norm(p_WQ - p_WP)
+    f_tie = grip.tie_force_N(pc, 0) * u
+    # every contact force on the strip's links
+    links = {int(b.index()) for b in strip.bodies}
+    contacts = plant.get_contact_results_output_port().Eval(pc)
+    f_contact = np.zeros(3)
+    for k in range(contacts.num_point_pair_contacts()):
+        info = contacts.point_pair_contact_info(k)
+        if int(info.bodyB_index()) in links:
+            f_contact += info.contact_force()
+        if int(info.bodyA_index()) in links:
+            f_contact -= info.contact_force()
+    # the air's forces on the links (the gripper's reaction excluded)
+    air: list[ExternallyAppliedSpatialForce] = run.air.forces.Eval(
+        run.air.GetMyContextFromRoot(run.root))
+    f_air = sum((np.asarray(ef.F_Bq_W.translational()) for ef in air
+                 if int(ef.body_index) in links), np.zeros(3))
+    residual = f_tie[2] + f_contact[2] + f_air[2] - weight
+    assert abs(residual) < 0.03 * weight, (f_tie, f_contact, f_air, weight)
+    assert abs(f_tie[2]) > 0.8 * weight
+
+
+def test_no_creep_below_the_limit(lifts) -> None:
+    """Tied, the gripped edge moves along the face only by the tie's elastic yield (below
+    0.5 mm: the load over 500 N/m is 0.2 mm) through a 21 s lift and hold, never letting go at
+    this pressure; the same lift without the tie creeps millimetres along the face at the
+    contact solver's regularised-friction speed (the artefact the tie removes)."""
+    (tied, run), (creeping, _) = lifts
+    slide_tied = float(np.nanmax(np.abs(tied.samples["edge_slide_m"])))
+    slide_creeping = float(np.nanmax(np.abs(creeping.samples["edge_slide_m"])))
+    assert slide_tied < 0.5e-3
+    assert breakaways(run.grip) == []
+    assert slide_creeping > 2e-3
+    # the yield is the load over the tie's stiffness (under the strip's weight)
+    weight = float(np.sum(run.grip.strips[0].mass_kg)) * G_M_PER_S2
+    assert slide_tied < 1.5 * weight / TIE_STIFFNESS_N_PER_M
+
+
+def test_an_overloaded_grip_lets_go() -> None:
+    """Method A on material 3 at 170 kPa: T1's pre-lift pulls the strip along the face beyond
+    f N_c; the tie lets go (its force then at least the friction available) and the strip is
+    lost in the lift, as without the tie."""
+    base = load_scenario(name="study")
+    runs: list = []
+    with pytest.MonkeyPatch.context() as mp:
+        def spy(*args, **kwargs):
+            runs.append(kernel.run_rigs(*args, **kwargs))
+            return runs[-1]
+
+        mp.setattr(lift_sim, "run_rigs", spy)
+        result = lift_sim.simulate_lift(
+            material=base.material_of(3), method="A", pressure_kpa=170.0, seed=0,
+            scenario=base, path=nominal_path(base, 3, "A", placement_noise(base, 0)[0]),
+            options=lift_sim.LiftOptions(stop_when_dropped=True, visuals=False))
+    assert not result.summary["held"]
+    events = [e for e in runs[-1].grip.events if not e.tied]
+    assert events and all(abs(e.force_N) >= e.limit_N for e in events)
+    assert breakaways(runs[-1].grip)[0] < result.summary["t_drop_s"]
