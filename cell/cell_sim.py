@@ -19,6 +19,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from dexlift.cell.breakaway import first_breakaway_s
 from dexlift.cell.flutter import run_flutter_margin
+from dexlift.cell.grip_stiction import first_grip_breakaway_s
 from dexlift.cell.kernel import AirSupply, RunRequest, run_rigs
 from dexlift.cell.lift_result import LiftResult, lift_result
 from dexlift.cell.lift_sim import LiftOptions
@@ -112,6 +113,7 @@ def simulate_cell_lift(*, scenario: Scenario, material: Material, method: str,
             "rim_opening_weight": constants.rim_opening_weight,
             "static_friction_ratio": sim.static_friction_ratio,
             "t_breakaway_s": first_breakaway_s(run.lying),
+            "t_grip_breakaway_s": first_grip_breakaway_s(run.grip),
             "flutter_margin": run_flutter_margin(
                 material=material, pressure_kpa=pressure_kpa,
                 redirects_outflow=m.redirects_outflow, overhang_m=sc.edge_offset_m,

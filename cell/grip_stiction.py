@@ -10,11 +10,11 @@ loads: independent of the friction coefficient and of the plant's stiction toler
 proportional to the time step, and large for the strip's light links (w ~ 1 / m). Measured on
 the study's planar lift (material 3, D, 180 kPa, trial 8, 2 ms): the gripped edge creeps along
 the face at 0.2-0.3 mm/s through the lift and 0.6-1 mm/s in the hold with the grid's friction
-margin f N_c / T_c at 1.3-1.8, 5 mm over the lift (C, the edge's distance from the face's rim,
-is 5 mm), and the strip is lost in the hold; at 1 ms it creeps about half as fast and holds,
-and its threshold falls from 185 to 150-165 kPa; v_s = 1e-5 instead of 1e-4 changes nothing.
-Real fabric on a grid does not creep below the limit: the creep is the discretisation's, and
-it loses strips held by shear (T2's) by time spent, not by load.
+margin f N_c / T_c at 1.3-1.8, 8.6 mm by the lift's end (C, the edge's distance from the face's
+rim, is 5 mm), and the strip is lost in the hold; at 1 ms it creeps about 0.6 x as fast and
+holds, and its threshold falls from 185 to 150-165 kPa; v_s = 1e-5 instead of 1e-4 changes
+nothing. Real fabric on a grid does not creep below the limit: the creep is the
+discretisation's, and it loses strips held by shear (T2's) by time spent, not by load.
 
 **What.** ``GripStiction`` gives each rig a compliant tangential tie between the strip and the
 gripper, a Drake distance constraint (implicit in SAP) between the gripped edge P (the last
@@ -22,18 +22,23 @@ link's far node) and a point Q of the gripper body ``TIE_ARM_M`` from P along th
 fixed where the tie was made, so the tie resists the strip's slide along the face and (to first
 order) nothing else. Every ``FRICTION_CHECK_PERIOD_S`` (10 ms) each rig is checked:
 
-- **tied**: the tie's force F = k (d - d0) + c d_dot (read from the state) is compared with
-  the friction available, f N_c (f: the strip-grid pair's coefficient, N_c: the normal force
-  the grid exerts on the strip, from the plant's contact results); the tie lets go when
-  |F| > f N_c (the strip breaks away and slides against Drake's friction, at its limit), and
-  when N_c = 0 (the strip has left the grid);
-- **untied**: the strip is tied again, at its current place, when it touches the grid
-  (N_c > 0) and slides along the face slower than ``RESTICK_SPEED_M_PER_S``.
+- **tied**: the strip's tangential load along the face, T = the tie's force along x_T plus the
+  contacts' (Drake's friction still acts while tied, as a stiff damper, and shares the load
+  with the tie), is compared with the friction available, f N_c (f: the strip-gripper pair's
+  coefficient, N_c: the normal force the gripper, its grid and rim, exerts on the strip, both
+  from the plant's contact results); the tie lets go when |T| > f N_c (the strip breaks away
+  and slides against Drake's friction, at its limit), and when N_c = 0 (the strip has left the
+  gripper);
+- **untied**: the strip is tied again, at its current place, when it touches the gripper
+  (N_c > 0), slides along the face slower than ``RESTICK_SPEED_M_PER_S`` and the contacts'
+  tangential load is below ``RETIE_LOAD_FRACTION`` x f N_c (a strip sliding at the limit is not
+  tied again).
 
 Assumptions (named):
 
 - The gripped part moves along the face as one (the strip is inextensible): one tie per strip,
-  and Coulomb's law for the whole grip, |T| <= f N_c, not contact by contact.
+  and Coulomb's law for the whole grip, |T| <= f N_c, not contact by contact; the rim's
+  contacts (T1's strip wraps it) count in N_c and T with the grid's.
 - The tie's stiffness ``TIE_STIFFNESS_N_PER_M`` (500 N/m) is an ESTIMATE: a few tenths of a
   millimetre of elastic yield at the grip's loads (0.05-0.3 N), the order of a woven fabric's
   shear compliance on a grid; it is soft enough for SAP's compliant regime, so that its force
@@ -43,8 +48,9 @@ Assumptions (named):
   lying part's static friction, ``cell.breakaway``).
 - One coefficient (Table 1's f) for sticking and sliding on the grid: the static one is not
   published.
-- The restick speed (1 mm/s) lies above the creep it replaces (0.2-1 mm/s at the grip's loads)
-  only in part: an untied strip creeping slower than it is tied again, which is the point.
+- Between 0.9 and 1 x the limit an untied strip that has slowed down is not tied again and
+  creeps as without the tie (the re-tie band keeps a strip at its limit from being tied and
+  let go at every check).
 """
 
 from __future__ import annotations
@@ -69,11 +75,16 @@ TIE_STIFFNESS_N_PER_M = 500.0
 """The grip tie's tangential stiffness (N/m): an estimate (module docstring)."""
 TIE_DAMPING_N_S_PER_M = 4.0
 """The grip tie's damping (N s/m): about critical for a 10 g strip on the 500 N/m tie."""
-TIE_ARM_M = 0.02
-"""Distance from the gripped edge P to the tie's anchor Q along the face (m); the tie then
-acts along the face to first order (a normal offset e tilts it by e / TIE_ARM_M)."""
+TIE_ARM_M = 0.2
+"""Distance from the gripped edge P to the tie's anchor Q along the face (m; Q need not lie on
+the gripper's material): the tie acts along the face to first order; a normal offset e tilts
+it by e / TIE_ARM_M and stretches it by e^2 / (2 TIE_ARM_M), and under a tension F0 it resists
+e with a stiffness F0 / TIE_ARM_M (0.5 N/m at 0.1 N)."""
 RESTICK_SPEED_M_PER_S = 0.001
-"""An untied strip touching the grid is tied again when its edge slides slower than this."""
+"""An untied strip touching the gripper is tied again when its edge slides slower than this..."""
+RETIE_LOAD_FRACTION = 0.9
+"""... and the contacts' tangential load is below this fraction of f N_c (a strip sliding at
+the limit is not tied again at once)."""
 
 
 def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
@@ -89,14 +100,16 @@ def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
 
 @dataclass(frozen=True)
 class TieEvent:
-    """One change of a rig's grip: rig index, time (s), tied or not, the tie's force and the
-    friction available at that moment (N)."""
+    """One change of a rig's grip: rig index, time (s), tied or not, the strip's tangential
+    load along the face (the tie's and the contacts', N; 0 when tying) and the friction
+    available at that moment (N); ``parked``: the tie opened because the strip was parked."""
 
     rig: int
     t_s: float
     tied: bool
     force_N: float
     limit_N: float
+    parked: bool = False
 
 
 @dataclass
@@ -117,7 +130,8 @@ class GripStiction:
     events: list[TieEvent] = field(default_factory=list)
     excluded: set[int] = field(default_factory=set)
     """Rigs out of the run (parked strips): untied and never tied again."""
-    _owner_map: dict[tuple[int, int], int] = field(default_factory=dict, repr=False)
+    _owner_map: dict[tuple[int, int], tuple[int, bool]] = field(default_factory=dict,
+                                                                repr=False)
 
     @classmethod
     def for_rigs(cls, plant: MultibodyPlant, *, strips: Sequence[Strip],
@@ -143,52 +157,60 @@ class GripStiction:
     def exclude(self, root: Context, i: int) -> None:
         """Rig i is out of the run (its strip parked): its tie opens for good."""
         if self.tied[i]:
-            self._untie(root, i, force_N=math.nan, limit_N=math.nan)
+            self._untie(root, i, force_N=math.nan, limit_N=math.nan, parked=True)
         self.excluded.add(i)
 
     def update(self, root: Context) -> None:
-        """Opens each tie whose force exceeds the friction available (or whose strip left the
-        grid) and ties each strip that touches the grid and slides slowly (module
-        docstring)."""
+        """Opens each tie whose strip's tangential load exceeds the friction available (or
+        whose strip left the gripper) and ties each strip that touches the gripper, slides
+        slowly and is loaded clearly below the limit (module docstring)."""
         pc = self.plant.GetMyContextFromRoot(root)
-        normal = self.grid_normal_forces_N(pc)
+        normal, tangential = self.gripper_loads_N(pc)
         for i in range(len(self.strips)):
             if i in self.excluded:
                 continue
             limit = self.friction[i] * normal[i]
             if self.tied[i]:
-                force = self.tie_force_N(pc, i)
-                if normal[i] <= 0.0 or abs(force) > limit:
-                    self._untie(root, i, force_N=force, limit_N=limit)
-            elif normal[i] > 0.0 and abs(self.slide_speed_m_per_s(pc, i)) < RESTICK_SPEED_M_PER_S:
+                load = tangential[i] + self.tie_force_along_face_N(pc, i)
+                if normal[i] <= 0.0 or abs(load) > limit:
+                    self._untie(root, i, force_N=load, limit_N=limit)
+            elif (normal[i] > 0.0 and abs(tangential[i]) < RETIE_LOAD_FRACTION * limit
+                  and abs(self.slide_speed_m_per_s(pc, i)) < RESTICK_SPEED_M_PER_S):
                 self._tie(root, i, limit_N=limit)
 
-    def grid_normal_forces_N(self, pc: Context) -> FloatArray:
-        """N_c of every rig: the normal force its gripper's grid exerts on its strip (N, >= 0;
-        the sum over the point contacts of the force on the strip along the contact normal
-        pointing into the strip)."""
+    def gripper_loads_N(self, pc: Context) -> tuple[FloatArray, FloatArray]:
+        """(N_c, T_c) of every rig: the normal force its gripper exerts on its strip (N, >= 0:
+        the point contacts' forces on the strip along their normals, pushing it off the
+        gripper) and their sum along the face's x_T (N, signed), from the plant's contact
+        results; the tie's force is not in them."""
         results = cast(ContactResults, self.plant.get_contact_results_output_port().Eval(pc))
-        out = np.zeros(len(self.strips))
+        normal = np.zeros(len(self.strips))
+        tangential = np.zeros(len(self.strips))
         owner = self._owners()
+        x_T_W = [self.plant.EvalBodyPoseInWorld(pc, g).rotation().matrix() @ self.x_T_G
+                 for g in self.gripper_bodies]
         for k in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(k)
-            rig = owner.get((int(info.bodyA_index()), int(info.bodyB_index())))
-            if rig is None:
+            pair = owner.get((int(info.bodyA_index()), int(info.bodyB_index())))
+            if pair is None:
                 continue
-            # f_Bc_W is the force on B, nhat_BA_W points from B into A: the compressive
+            rig, on_strip = pair
+            f_B = np.asarray(info.contact_force(), dtype=np.float64)
+            # f_Bc_W is the force on B and nhat_BA_W points from B into A: the compressive
             # normal force is -f . nhat whichever of the two is the strip
-            out[rig] += max(0.0, -float(np.dot(info.contact_force(),
-                                               info.point_pair().nhat_BA_W)))
-        return out
+            normal[rig] += max(0.0, -float(np.dot(f_B, info.point_pair().nhat_BA_W)))
+            tangential[rig] += float(np.dot(f_B if on_strip else -f_B, x_T_W[rig]))
+        return normal, tangential
 
-    def _owners(self) -> dict[tuple[int, int], int]:
-        """(body A, body B) -> rig, for every strip link / gripper pair (either order)."""
+    def _owners(self) -> dict[tuple[int, int], tuple[int, bool]]:
+        """(body A, body B) -> (rig, whether B is the strip), for every strip link / gripper
+        pair (either order)."""
         if not self._owner_map:
             for i, (strip, grip) in enumerate(zip(self.strips, self.gripper_bodies, strict=True)):
                 g = int(grip.index())
                 for body in strip.bodies:
-                    self._owner_map[(g, int(body.index()))] = i
-                    self._owner_map[(int(body.index()), g)] = i
+                    self._owner_map[(g, int(body.index()))] = (i, True)
+                    self._owner_map[(int(body.index()), g)] = (i, False)
         return self._owner_map
 
     def _points(self, pc: Context, i: int) -> tuple[FloatArray, FloatArray, FloatArray,
@@ -216,6 +238,15 @@ class GripStiction:
         d = float(np.linalg.norm(r))
         d_dot = float(np.dot(r, v_WQ - v_WP)) / max(d, 1e-12)
         return params.stiffness() * (d - params.distance()) + params.damping() * d_dot
+
+    def tie_force_along_face_N(self, pc: Context, i: int) -> float:
+        """The tie's force on the strip along the face's x_T (N, signed)."""
+        p_WP, p_WQ, _, _ = self._points(pc, i)
+        r = p_WQ - p_WP
+        x_T_W = self.plant.EvalBodyPoseInWorld(pc, self.gripper_bodies[i]).rotation().matrix() \
+            @ self.x_T_G
+        return self.tie_force_N(pc, i) * float(np.dot(r, x_T_W)) / max(
+            float(np.linalg.norm(r)), 1e-12)
 
     def slide_speed_m_per_s(self, pc: Context, i: int) -> float:
         """The gripped edge's speed along the face's x_T relative to the gripper (m/s)."""
@@ -249,20 +280,28 @@ class GripStiction:
         self.events.append(TieEvent(rig=i, t_s=root.get_time(), tied=True, force_N=0.0,
                                     limit_N=limit_N))
 
-    def _untie(self, root: Context, i: int, *, force_N: float, limit_N: float) -> None:
+    def _untie(self, root: Context, i: int, *, force_N: float, limit_N: float,
+               parked: bool = False) -> None:
         pc = self.plant.GetMyMutableContextFromRoot(root)
         self.plant.SetConstraintActiveStatus(pc, self.tie_ids[i], False)
         self.tied[i] = False
         self.events.append(TieEvent(rig=i, t_s=root.get_time(), tied=False, force_N=force_N,
-                                    limit_N=limit_N))
+                                    limit_N=limit_N, parked=parked))
 
 
 def breakaways(grip: GripStiction | None, rig: int = 0) -> list[float]:
     """The times (s) at which rig ``rig``'s grip tie let go (empty: never, or no ties)."""
     if grip is None:
         return []
-    return [e.t_s for e in grip.events if e.rig == rig and not e.tied]
+    return [e.t_s for e in grip.events if e.rig == rig and not e.tied and not e.parked]
 
 
-__all__ = ["RESTICK_SPEED_M_PER_S", "TIE_ARM_M", "TIE_DAMPING_N_S_PER_M",
-           "TIE_STIFFNESS_N_PER_M", "GripStiction", "TieEvent", "add_grip_tie", "breakaways"]
+def first_grip_breakaway_s(grip: GripStiction | None, rig: int = 0) -> float:
+    """When rig ``rig``'s grip tie first let go under load (s; NaN: never, or no ties)."""
+    times = breakaways(grip, rig)
+    return times[0] if times else math.nan
+
+
+__all__ = ["RESTICK_SPEED_M_PER_S", "RETIE_LOAD_FRACTION", "TIE_ARM_M", "TIE_DAMPING_N_S_PER_M",
+           "TIE_STIFFNESS_N_PER_M", "GripStiction", "TieEvent", "add_grip_tie", "breakaways",
+           "first_grip_breakaway_s"]

@@ -13,11 +13,12 @@ Same physics as K separate ``simulate_lift`` runs, with two documented differenc
   solver's tolerance, not bit for bit (``tests/test_pressure.py`` checks the trajectories agree
   to 0.1 mm over a whole lift);
 - no sensor is simulated (a trial needs no wrench): "held" is judged on the state sampled at
-  the scenario's ``simulation.sensor_rate_hz``; the plant samples its output ports only for
-  the grip ties (``simulation.grip_stiction``, ``cell.grip_stiction``), which read its contact
-  results (without them ``use_sampled_output_ports`` is off: nothing reads its contact results
-  or reaction forces, which a sampled plant computes at every step; the two take the same step
-  by different code paths, whose solutions agree to the solver's tolerance);
+  the scenario's ``simulation.sensor_rate_hz``; the plant samples its output ports as the
+  scenario says when the grip ties (``simulation.grip_stiction``, ``cell.grip_stiction``) read
+  its contact results, and not at all without them (``use_sampled_output_ports`` off: nothing
+  reads its contact results or reaction forces, which a sampled plant computes at every step;
+  the two take the same step by different code paths, whose solutions agree to the solver's
+  tolerance);
 - a copy lost after the lift began is parked (``park_lost``, ``cell.parking.park_strip``): out
   of contact, its joints locked, so the others no longer pay for it. Its verdict is the one
   the judge's samples already gave; its samples from the parking on are NaN.
@@ -118,10 +119,10 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
                 for k in range(len(seeds))]
     builder = DiagramBuilder()
     config = copy.deepcopy(sc.plant_config)
-    # no sensor: nobody reads the plant's outputs but the grip ties, which read its contact
-    # results at their checks: sampled, the last step's (unsampled, each check would solve
-    # the contact problem once more)
-    config.use_sampled_output_ports = sim.grip_stiction
+    if not sim.grip_stiction:
+        # no sensor: nobody reads the plant's outputs (the grip ties read its contact results,
+        # the last step's when sampled, the scenario's default)
+        config.use_sampled_output_ports = False
     plant, scene_graph, rigs = build_table_rigs(
         builder, plant_config=config, material=material,
         X_WS=placement_X_WS(sc.strip_placement()), num_links=sim.num_links,

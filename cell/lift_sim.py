@@ -20,6 +20,7 @@ from dexlift.cell.breakaway import first_breakaway_s
 from dexlift.cell.carriers import PlanarCarrier
 from dexlift.cell.flutter import run_flutter_margin
 from dexlift.cell.ft_sensor import Nano17Spec
+from dexlift.cell.grip_stiction import first_grip_breakaway_s
 from dexlift.cell.kernel import RELEASE_DELAY_S, AirSupply, RunRequest, run_rigs
 from dexlift.cell.lift_paths import cell_lift_path
 from dexlift.cell.lift_result import LiftResult, lift_result
@@ -128,6 +129,7 @@ def simulate_lift(*, material: Material, method: str, pressure_kpa: float,
             "rim_opening_weight": constants.rim_opening_weight,
             "static_friction_ratio": sim.static_friction_ratio,
             "t_breakaway_s": first_breakaway_s(run.lying),
+            "t_grip_breakaway_s": first_grip_breakaway_s(run.grip),
             "flutter_margin": run_flutter_margin(
                 material=material, pressure_kpa=pressure_kpa,
                 redirects_outflow=m.redirects_outflow, overhang_m=sc.edge_offset_m,

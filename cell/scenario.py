@@ -315,6 +315,10 @@ def validate(scenario: Scenario) -> Scenario:
         raise InputError("scenario plant_config.discrete_contact_approximation",
                          "one of " + ", ".join(DISCRETE_CONTACT_APPROXIMATIONS),
                          config.discrete_contact_approximation)
+    if scenario.simulation.grip_stiction and config.discrete_contact_approximation == "tamsi":
+        raise InputError("scenario simulation.grip_stiction",
+                         "false with plant_config.discrete_contact_approximation tamsi (TAMSI "
+                         "has no distance constraints, the grip's tie)", True)
     _check_range("scenario random_seed", scenario.random_seed, SEED_RANGE, "")
     if not scenario.directives:
         raise InputError("scenario directives", "at least one directives file")

@@ -41,7 +41,8 @@ LAYERS: list[tuple[str, list[str]]] = [
         "dexlift.planning.segment_kto",
     ]),
     ("simulation", [
-        "dexlift.cell.rig", "dexlift.cell.breakaway", "dexlift.cell.grip_log",
+        "dexlift.cell.rig", "dexlift.cell.breakaway", "dexlift.cell.grip_stiction",
+        "dexlift.cell.grip_log",
         "dexlift.cell.carriers",
         "dexlift.cell.robot_carrier",
         "dexlift.cell.schedule", "dexlift.cell.judge", "dexlift.cell.samples",

@@ -14,6 +14,7 @@ from dexlift.cell import kernel, lift_sim
 from dexlift.cell.grip_stiction import TIE_STIFFNESS_N_PER_M, breakaways
 from dexlift.cell.scenario import load_scenario
 from dexlift.cell.study_trials import nominal_path, placement_noise
+from dexlift.planning.errors import InputError
 
 MATERIAL, METHOD, PRESSURE_KPA, SEED = 3, "D", 150.0, 8
 G_M_PER_S2 = 9.81
@@ -90,7 +91,7 @@ def test_no_creep_below_the_limit(lifts) -> None:
     slide_tied = float(np.nanmax(np.abs(tied.samples["edge_slide_m"])))
     slide_creeping = float(np.nanmax(np.abs(creeping.samples["edge_slide_m"])))
     assert slide_tied < 0.5e-3
-    assert breakaways(run.grip) == []
+    assert breakaways(run.grip) == [] and np.isnan(tied.meta["t_grip_breakaway_s"])
     assert slide_creeping > 2e-3
     # the yield is the load over the tie's stiffness (under the strip's weight)
     weight = float(np.sum(run.grip.strips[0].mass_kg)) * G_M_PER_S2
@@ -99,8 +100,9 @@ def test_no_creep_below_the_limit(lifts) -> None:
 
 def test_an_overloaded_grip_lets_go() -> None:
     """Method A on material 3 at 170 kPa: T1's pre-lift pulls the strip along the face beyond
-    f N_c; the tie lets go (its force then at least the friction available) and the strip is
-    lost in the lift, as without the tie."""
+    f N_c; the tie lets go under load (at least one release with the gripper still pressing,
+    its load, tie and contacts, above f N_c > 0) before the strip is lost in the lift, and
+    the lift records it (``meta["t_grip_breakaway_s"]``)."""
     base = load_scenario(name="study")
     runs: list = []
     with pytest.MonkeyPatch.context() as mp:
@@ -114,6 +116,18 @@ def test_an_overloaded_grip_lets_go() -> None:
             scenario=base, path=nominal_path(base, 3, "A", placement_noise(base, 0)[0]),
             options=lift_sim.LiftOptions(stop_when_dropped=True, visuals=False))
     assert not result.summary["held"]
-    events = [e for e in runs[-1].grip.events if not e.tied]
-    assert events and all(abs(e.force_N) >= e.limit_N for e in events)
-    assert breakaways(runs[-1].grip)[0] < result.summary["t_drop_s"]
+    loaded = [e for e in runs[-1].grip.events if not e.tied and e.limit_N > 0.0]
+    assert loaded and all(abs(e.force_N) > e.limit_N for e in loaded)
+    first = breakaways(runs[-1].grip)[0]
+    assert first < result.summary["t_drop_s"]
+    assert result.meta["t_grip_breakaway_s"] == first
+
+
+def test_tamsi_has_no_tie() -> None:
+    """TAMSI has no distance constraints: a scenario asking for it with the grip's stiction
+    is refused with one line naming the field; without the stiction it loads."""
+    with pytest.raises(InputError, match="simulation.grip_stiction"):
+        load_scenario(text="{plant_config: {discrete_contact_approximation: tamsi}}")
+    sc = load_scenario(text="{plant_config: {discrete_contact_approximation: tamsi}, "
+                            "simulation: {grip_stiction: false}}")
+    assert not sc.simulation.grip_stiction
