@@ -277,6 +277,19 @@ AIR_CONSTANT_RANGES: dict[str, tuple[float, float, bool]] = {
 one must be a finite number above 0."""
 
 
+def _validate_contact(scenario: Scenario) -> None:
+    """The contact approximation is Drake's and, with the grip's stiction, has constraints."""
+    config = scenario.plant_config
+    if config.discrete_contact_approximation not in DISCRETE_CONTACT_APPROXIMATIONS:
+        raise InputError("scenario plant_config.discrete_contact_approximation",
+                         "one of " + ", ".join(DISCRETE_CONTACT_APPROXIMATIONS),
+                         config.discrete_contact_approximation)
+    if scenario.simulation.grip_stiction and config.discrete_contact_approximation == "tamsi":
+        raise InputError("scenario simulation.grip_stiction",
+                         "false with plant_config.discrete_contact_approximation tamsi (TAMSI "
+                         "has no distance constraints, the grip's tie)", True)
+
+
 def validate(scenario: Scenario) -> Scenario:
     """Checks the values' ranges; returns the scenario."""
     for key, accepted in _CHOICES.items():
@@ -311,14 +324,7 @@ def validate(scenario: Scenario) -> Scenario:
         raise InputError("scenario plant_config.time_step",
                          f"a number in (0, {MAX_TIME_STEP_S:g}] s (a discrete plant)",
                          config.time_step)
-    if config.discrete_contact_approximation not in DISCRETE_CONTACT_APPROXIMATIONS:
-        raise InputError("scenario plant_config.discrete_contact_approximation",
-                         "one of " + ", ".join(DISCRETE_CONTACT_APPROXIMATIONS),
-                         config.discrete_contact_approximation)
-    if scenario.simulation.grip_stiction and config.discrete_contact_approximation == "tamsi":
-        raise InputError("scenario simulation.grip_stiction",
-                         "false with plant_config.discrete_contact_approximation tamsi (TAMSI "
-                         "has no distance constraints, the grip's tie)", True)
+    _validate_contact(scenario)
     _check_range("scenario random_seed", scenario.random_seed, SEED_RANGE, "")
     if not scenario.directives:
         raise InputError("scenario directives", "at least one directives file")

@@ -126,7 +126,7 @@ def test_an_overloaded_grip_lets_go() -> None:
 def test_tamsi_has_no_tie() -> None:
     """TAMSI has no distance constraints: a scenario asking for it with the grip's stiction
     is refused with one line naming the field; without the stiction it loads."""
-    with pytest.raises(InputError, match="simulation.grip_stiction"):
+    with pytest.raises(InputError, match=r"simulation\.grip_stiction"):
         load_scenario(text="{plant_config: {discrete_contact_approximation: tamsi}}")
     sc = load_scenario(text="{plant_config: {discrete_contact_approximation: tamsi}, "
                             "simulation: {grip_stiction: false}}")
