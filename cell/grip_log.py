@@ -5,13 +5,15 @@ strip, split into its part normal to the face (pressing the strip on) and along 
 the gripper's grid) and the gripper's pose at the sample period and records, per sample,
 N_c (N, the normal force the grid exerts on the strip, positive pressing it off the face:
 the reaction to the suction and to what pulls the strip onto the grid) and T_c (N, the
-tangential force along the face's x_T and y_T, magnitude). The friction margin is then
+tangential force along the face's x_T and y_T, magnitude; with the grip's stiction the tie's
+force, which stands for the sticking friction, is in it). The friction margin is then
 f N_c / T_c (f the strip-grid friction): above 1 the grid could carry more, at 1 the strip
 slides along the face. A diagnostic for the holding-margin picture; the study does not use it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import cast
 
 import numpy as np
@@ -46,6 +48,10 @@ class GripLogger(LeafSystem):
             "body_poses", AbstractValue.Make([RigidTransform()] * plant.num_bodies()))
         self.DeclarePeriodicPublishEvent(period_s, 0.0, self._record)
         self._rows: list[tuple[float, float, float]] = []
+        self.tie_force: Callable[[], float] | None = None
+        """With the grip's stiction (``cell.grip_stiction``): the tie's force on the strip
+        along x_T now (N), added to the contacts' (the tie stands for the grid's sticking
+        friction); set by the kernel once the run's context exists."""
 
     def _record(self, context: Context) -> EventStatus:
         results = cast(ContactResults, self.contact_results.Eval(context))
@@ -60,6 +66,8 @@ class GripLogger(LeafSystem):
             elif b == self._gripper and a in self._strip:
                 f_W -= info.contact_force()
         f_T = R_WT.T @ f_W
+        if self.tie_force is not None:
+            f_T[0] += self.tie_force()
         self._rows.append((context.get_time(), float(f_T[2]), float(np.hypot(f_T[0], f_T[1]))))
         return EventStatus.Succeeded()
 
