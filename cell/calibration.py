@@ -4,8 +4,8 @@
    D (T2 + G2) lifts material 2 at 105 kPa (the paper's minimum pressure for D), by geometric
    bisection. On the seed the calibration runs, D is limited by the grasp (the strip's end
    drawn up across the 5 mm gap), where beta acts only through the rising end's rim gaps.
-2. ``rim_opening_weight`` beta (law 4): with that kappa, the largest, to ``abs_tol``, at which
-   method A (T1 + G1) still lifts material 2 at 125 kPa (the paper's minimum for A), by
+2. ``rim_opening_weight`` beta (law 4): with that kappa, the largest, to ``abs_tol`` (0.005), at
+   which method A (T1 + G1) still lifts material 2 at 125 kPa (the paper's minimum for A), by
    bisection on [0, 1]. A binds in the lift (its pre-lift peels the strip at A and drags the
    lying part), where beta sets how much of the peel's rim opening depressurises the face.
 3. The two are refitted in turn until neither moves (``calibrate``'s ``rounds``).
@@ -54,7 +54,7 @@ def calibration_scenario() -> Scenario:
 
 def calibrate(*, scenario: Scenario | None = None, estimates: dict[str, float] | None = None,
               flow_bracket: tuple[float, float] = (1.0, 8.0), rel_tol: float = 0.02,
-              rim_bracket: tuple[float, float] = (0.0, 1.0), abs_tol: float = 0.02,
+              rim_bracket: tuple[float, float] = (0.0, 1.0), abs_tol: float = 0.005,
               rounds: int = 3, beta_start: float = 1.0) -> Calibration:
     """Fits kappa, then beta, and again until neither moves (module docstring).
 

@@ -68,3 +68,21 @@ def test_calibration_reproduces_the_stored_constants():
     cal = calibrate()
     assert cal.flow_scale == pytest.approx(KAPPA, rel=0.02)
     assert cal.rim_opening_weight == pytest.approx(BETA, abs=0.02)
+
+
+def test_the_stored_constants_put_the_thresholds_at_the_papers_figures():
+    """On the calibration's own seed and placement, with the stored constants, material 2's
+    thresholds are the paper's to the 5 kPa grid: D fails at 100 kPa (in the grasp) and lifts
+    at 105, A fails at 120 (in the lift) and lifts at 125."""
+    from dexlift.cell.calibration import calibration_scenario
+    from dexlift.cell.lift_sim import LiftOptions, simulate_lift
+    from dexlift.cell.study_trials import outcome
+
+    sc = calibration_scenario()
+    got = {}
+    for method, p in (("D", 100.0), ("D", 105.0), ("A", 120.0), ("A", 125.0)):
+        r = simulate_lift(material=sc.material_of(2), method=method, pressure_kpa=p, scenario=sc,
+                          options=LiftOptions(stop_when_dropped=True, visuals=False))
+        got[(method, p)] = outcome(r)
+    assert got == {("D", 100.0): (False, "grasp"), ("D", 105.0): (True, ""),
+                   ("A", 120.0): (False, "lift"), ("A", 125.0): (True, "")}

@@ -33,8 +33,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="rim-opening weight bracket's low end (A lifts; default 0)")
     p.add_argument("--beta-hi", type=ranged("weight"), default=1.0,
                    help="rim-opening weight bracket's high end (default 1)")
-    p.add_argument("--abs-tol", type=ranged("abs_tol"), default=0.02,
-                   help="rim-opening weight: stop when hi - lo <= this (default 0.02)")
+    p.add_argument("--abs-tol", type=ranged("abs_tol"), default=0.005,
+                   help="rim-opening weight: stop when hi - lo <= this (default 0.005)")
     p.add_argument("--beta-start", type=ranged("weight"), default=1.0,
                    help="rim-opening weight of the first flow-scale fit (default 1)")
     p.add_argument("--rounds", type=ranged("rounds"), default=3,
