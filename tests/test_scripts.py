@@ -58,6 +58,10 @@ def test_every_script_has_help(name):
     ("flutter_margins.py", ["--materials", "7"], "--materials"),
     ("flutter_margins.py", ["--methods", "AX"], "--methods"),
     ("flutter_margins.py", ["--start", "/nonexistent/results.csv"], "--start"),
+    ("step_convergence.py", ["--steps", "0.05"], "--steps"),
+    ("step_convergence.py", ["--seeds", "x"], "--seeds"),
+    ("step_convergence.py", ["--materials", "6"], "--materials"),
+    ("step_convergence.py", ["--start", "-1"], "--start"),
 ])
 def test_bad_flags_one_line_exit_2(script, args, flag):
     r = run(str(SCRIPTS / script), *args)
