@@ -184,7 +184,7 @@ material 2 at 105 kPa from kappa = 1.99 on (Q = 68 L/min at 20 C), method A lift
 resolution, 0.02, the fit stopped at 0.234, where A already lifted at 120). Refitted in
 session 10 for the grip's stiction (``cell.grip_stiction``, on by default): kappa's trials are
 the same as without it (D fails its calibration point in the grasp, the end drawn up across
-the gap), beta rose from 0.203
+the gap), beta rose to 0.246 from 0.203
 (the model without stiction, ``simulation.grip_stiction: false``, whose constants were kappa
 1.99215 and beta 0.203125). Stored as found, unrounded."""
 

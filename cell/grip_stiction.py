@@ -10,9 +10,10 @@ loads: independent of the friction coefficient and of the plant's stiction toler
 proportional to the time step, and large for the strip's light links (w ~ 1 / m). Measured on
 the study's planar lift (material 3, D, 180 kPa, trial 8, 2 ms): the gripped edge creeps along
 the face at 0.2-0.3 mm/s through the lift and 0.6-1 mm/s in the hold with the grid's friction
-margin f N_c / T_c at 1.3-1.8, 8.6 mm by the lift's end (C, the edge's distance from the face's
-rim, is 5 mm), and the strip is lost in the hold; at 1 ms it creeps about 0.6 x as fast and
-holds, and its threshold falls from 185 to 150-165 kPa; v_s = 1e-5 instead of 1e-4 changes
+margin f N_c / T_c at 1.4-1.8 through most of the lift and 1.1-1.3 at its end and in the hold,
+8.6 mm by the lift's end (C, the edge's distance from the face's rim, is 5 mm), and the strip is
+lost in the hold; at 1 ms it creeps about 0.6 x as fast and holds, and its threshold falls from
+185 to 155-165 kPa; v_s = 1e-5 instead of 1e-4 changes
 nothing. Real fabric on a grid does not creep below the limit: the creep is the
 discretisation's, and it loses strips held by shear (T2's) by time spent, not by load.
 
@@ -38,7 +39,13 @@ Assumptions (named):
 
 - The gripped part moves along the face as one (the strip is inextensible): one tie per strip,
   and Coulomb's law for the whole grip, |T| <= f N_c, not contact by contact; the rim's
-  contacts (T1's strip wraps it) count in N_c and T with the grid's.
+  contacts (T1's strip wraps it) count in N_c (their normal forces' sum) and T (their forces'
+  component along x_T) with the grid's. T is along x_T only: the strip is planar (its loads
+  along y_T vanish). ``cell.grip_log`` logs the grid's net normal force and the tangential
+  magnitude instead, so its margin f N_c / T_c is the criterion's only where the strip lies
+  flat on the grid.
+- The loads are one step's (the plant's sampled contact results at the check): a one-step
+  spike above the limit lets go.
 - The tie's stiffness ``TIE_STIFFNESS_N_PER_M`` (500 N/m) is an ESTIMATE: a few tenths of a
   millimetre of elastic yield at the grip's loads (0.05-0.3 N), the order of a woven fabric's
   shear compliance on a grid; it is soft enough for SAP's compliant regime, so that its force
@@ -89,9 +96,19 @@ the limit is not tied again at once)."""
 
 def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
                  gripper_body: RigidBody) -> MultibodyConstraintId:
-    """The (inactive until tied) distance constraint of one strip's grip tie (before
-    Finalize): the gripped edge node on the strip's last link to a placeholder anchor on the
-    gripper; ``GripStiction`` moves the anchor and switches it."""
+    """The distance constraint of one strip's grip tie (before Finalize): the gripped edge
+    node on the strip's last link to a placeholder anchor on the gripper. Drake makes a
+    constraint active by default: ``GripStiction.start`` opens it before a run (the kernel's
+    ``run_rigs`` does), then moves the anchor and switches it; a plant simulated otherwise must
+    do the same.
+
+    Raises:
+        ValueError: the plant's contact approximation is TAMSI (no constraints)."""
+    from pydrake.multibody.plant import DiscreteContactApproximation
+
+    if plant.get_discrete_contact_approximation() == DiscreteContactApproximation.kTamsi:
+        raise ValueError("simulation.grip_stiction needs a SAP contact approximation (lagged, "
+                         "similar or sap), not tamsi")
     last = strip.bodies[-1]
     return plant.AddDistanceConstraint(
         last, np.array([float(strip.lengths_m[-1]), 0.0, 0.0]), gripper_body,
@@ -290,10 +307,12 @@ class GripStiction:
 
 
 def breakaways(grip: GripStiction | None, rig: int = 0) -> list[float]:
-    """The times (s) at which rig ``rig``'s grip tie let go (empty: never, or no ties)."""
+    """The times (s) at which rig ``rig``'s grip tie let go under load, its strip still pressed
+    on the gripper (not parked, not off the gripper; empty: never, or no ties)."""
     if grip is None:
         return []
-    return [e.t_s for e in grip.events if e.rig == rig and not e.tied and not e.parked]
+    return [e.t_s for e in grip.events
+            if e.rig == rig and not e.tied and not e.parked and e.limit_N > 0.0]
 
 
 def first_grip_breakaway_s(grip: GripStiction | None, rig: int = 0) -> float:

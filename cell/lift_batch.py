@@ -32,6 +32,7 @@ batches the same trials for the same inputs).
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -40,6 +41,7 @@ import pandas as pd
 from pydrake.systems.framework import DiagramBuilder
 
 from dexlift.cell.carriers import PlanarCarrier
+from dexlift.cell.grip_stiction import first_grip_breakaway_s
 from dexlift.cell.judge import lost_stage, stopped_early, summarise
 from dexlift.cell.kernel import AirSupply, RunRequest, run_rigs
 from dexlift.cell.pneumatic import PneumaticConstants
@@ -74,6 +76,9 @@ class BatchOutcome:
     t_parked_s: float | None = None
     """When the copy's strip was parked after it was lost (``park_lost``; None: never); its
     samples from then on are NaN (held False)."""
+    t_grip_breakaway_s: float = math.nan
+    """When the copy's grip first let go under load (``cell.grip_stiction``; NaN: never, or no
+    stiction)."""
 
 
 def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
@@ -154,7 +159,8 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
                                 t_drop_s=summary["t_drop_s"],
                                 lost_in=lost_stage(summary, schedule), t_s=t,
                                 free_end_x_m=judged["free_end_x_m"].to_numpy(), samples=judged,
-                                schedule=schedule, t_parked_s=t_parked))
+                                schedule=schedule, t_parked_s=t_parked,
+                                t_grip_breakaway_s=first_grip_breakaway_s(run.grip, k)))
     return out
 
 

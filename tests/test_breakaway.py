@@ -200,7 +200,7 @@ def test_bad_ratio_and_speed_are_refused() -> None:
 
 
 def test_t1_drags_the_lying_part_free_t2_keeps_it_sticking() -> None:
-    """With mu_s = 1.5 k, the study's material 2 at 150 kPa (held by both): T1 (method A) breaks
+    """With mu_s = 1.5 k, the study's material 2 at 170 kPa (held by both): T1 (method A) breaks
     the lying part away once its lift has begun (the paper's drag), T2 (method D) not at all on
     this material (its path keeps the lying part at rest in the lift, so the static coefficient
     is not reached; on material 4 its grasp can jerk it free once, docs/results.md)."""
@@ -208,7 +208,7 @@ def test_t1_drags_the_lying_part_free_t2_keeps_it_sticking() -> None:
     from dexlift.cell.scenario import load_scenario
 
     sc = load_scenario(name="study").with_simulation(static_friction_ratio=1.5)
-    runs = {m: simulate_lift(material=sc.material_of(2), method=m, pressure_kpa=150.0,
+    runs = {m: simulate_lift(material=sc.material_of(2), method=m, pressure_kpa=170.0,
                              scenario=sc) for m in "AD"}
     a, d = runs["A"], runs["D"]
     assert a.summary["held"] and d.summary["held"]

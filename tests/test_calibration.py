@@ -67,7 +67,7 @@ def test_calibration_reproduces_the_stored_constants():
     """The whole calibration from its default brackets lands on the stored constants."""
     cal = calibrate()
     assert cal.flow_scale == pytest.approx(KAPPA, rel=0.02)
-    assert cal.rim_opening_weight == pytest.approx(BETA, abs=0.02)
+    assert cal.rim_opening_weight == pytest.approx(BETA, abs=0.005)
 
 
 def test_the_stored_constants_put_the_thresholds_at_the_papers_figures():

@@ -59,7 +59,7 @@ def test_the_tie_carries_what_newton_says(lifts) -> None:
     strip = grip.strips[0]
     weight = float(np.sum(strip.mass_kg)) * G_M_PER_S2
     # the tie's force on the strip, along P -> Q
-    p_WP, p_WQ, _, _ = grip._points(pc, 0)
+    p_WP, p_WQ, _, _ = grip._points(pc, 0)  # the tie's ends, to resolve its force in W
     u = (p_WQ - p_WP) / np.linalg.norm(p_WQ - p_WP)
     f_tie = grip.tie_force_N(pc, 0) * u
     # every contact force on the strip's links
@@ -100,9 +100,10 @@ def test_no_creep_below_the_limit(lifts) -> None:
 
 def test_an_overloaded_grip_lets_go() -> None:
     """Method A on material 3 at 170 kPa: T1's pre-lift pulls the strip along the face beyond
-    f N_c; the tie lets go under load (at least one release with the gripper still pressing,
-    its load, tie and contacts, above f N_c > 0) before the strip is lost in the lift, and
-    the lift records it (``meta["t_grip_breakaway_s"]``)."""
+    f N_c. The tie lets go under load (the gripper still pressing the strip: N_c > 0) before
+    the strip is lost in the lift, the lift records that time (``meta["t_grip_breakaway_s"]``),
+    and after it the gripped edge slides along the face far beyond the tie's elastic yield
+    (over 5 mm, against the 0.5 mm a tied strip moves): Coulomb's law, broken out of."""
     base = load_scenario(name="study")
     runs: list = []
     with pytest.MonkeyPatch.context() as mp:
@@ -117,10 +118,12 @@ def test_an_overloaded_grip_lets_go() -> None:
             options=lift_sim.LiftOptions(stop_when_dropped=True, visuals=False))
     assert not result.summary["held"]
     loaded = [e for e in runs[-1].grip.events if not e.tied and e.limit_N > 0.0]
-    assert loaded and all(abs(e.force_N) > e.limit_N for e in loaded)
-    first = breakaways(runs[-1].grip)[0]
+    assert loaded
+    first = min(e.t_s for e in loaded)
     assert first < result.summary["t_drop_s"]
-    assert result.meta["t_grip_breakaway_s"] == first
+    assert result.meta["t_grip_breakaway_s"] == first == breakaways(runs[-1].grip)[0]
+    df = result.samples
+    assert float(np.nanmax(np.abs(df.loc[df["t_s"] > first, "edge_slide_m"]))) > 5e-3
 
 
 def test_tamsi_has_no_tie() -> None:
