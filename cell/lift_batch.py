@@ -155,12 +155,11 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
         if t_parked is not None:
             judged = _masked_after(judged, t_parked)
         summary = stopped_early(summarise(judged, schedule), run.t_stopped_s)
-        out.append(BatchOutcome(held=summary["held"], grasped=summary["grasped"],
-                                t_drop_s=summary["t_drop_s"],
-                                lost_in=lost_stage(summary, schedule), t_s=t,
-                                free_end_x_m=judged["free_end_x_m"].to_numpy(), samples=judged,
-                                schedule=schedule, t_parked_s=t_parked,
-                                t_grip_breakaway_s=first_grip_breakaway_s(run.grip, k)))
+        out.append(BatchOutcome(
+            held=summary["held"], grasped=summary["grasped"], t_drop_s=summary["t_drop_s"],
+            lost_in=lost_stage(summary, schedule), t_s=t,
+            free_end_x_m=judged["free_end_x_m"].to_numpy(), samples=judged, schedule=schedule,
+            t_parked_s=t_parked, t_grip_breakaway_s=first_grip_breakaway_s(run.grip, k)))
     return out
 
 
