@@ -51,7 +51,7 @@ from pydrake.multibody.tree import RigidBody
 from pydrake.systems.framework import Context
 
 from dexlift.cell.scenario_settings import STATIC_FRICTION_RATIO_RANGE
-from dexlift.cell.strip import Strip, contact_properties, partner_mu
+from dexlift.cell.strip import Strip, combined_friction, contact_properties, partner_mu
 
 FRICTION_CHECK_PERIOD_S = 0.01
 """How often the lying parts' states are checked (s)."""
@@ -116,7 +116,7 @@ class LyingFriction:
         static, kinetic = [], []
         for strip in strips:
             fr = strip.friction
-            k = 2.0 * fr.mu_strip * fr.mu_covering / (fr.mu_strip + fr.mu_covering)
+            k = combined_friction(fr.mu_strip, fr.mu_covering)
             static.append(partner_mu(static_ratio * k, fr.mu_strip))
             kinetic.append(fr.mu_covering)
         return cls(plant=plant, scene_graph=scene_graph, strips=strips,

@@ -74,7 +74,7 @@ from pydrake.multibody.plant import ContactResults, DistanceConstraintParams, Mu
 from pydrake.multibody.tree import MultibodyConstraintId, RigidBody
 from pydrake.systems.framework import Context
 
-from dexlift.cell.strip import Strip
+from dexlift.cell.strip import Strip, combined_friction
 
 FloatArray = NDArray[np.float64]
 
@@ -109,10 +109,14 @@ def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
     if plant.get_discrete_contact_approximation() == DiscreteContactApproximation.kTamsi:
         raise ValueError("simulation.grip_stiction needs a SAP contact approximation (lagged, "
                          "similar or sap), not tamsi")
-    last = strip.bodies[-1]
     return plant.AddDistanceConstraint(
-        last, np.array([float(strip.lengths_m[-1]), 0.0, 0.0]), gripper_body,
+        strip.bodies[-1], _edge_point_L(strip), gripper_body,
         np.zeros(3), TIE_ARM_M, TIE_STIFFNESS_N_PER_M, TIE_DAMPING_N_S_PER_M)
+
+
+def _edge_point_L(strip: Strip) -> FloatArray:
+    """The gripped edge P, the tie's end on the strip, in its last link's frame (m)."""
+    return np.array([float(strip.lengths_m[-1]), 0.0, 0.0])
 
 
 @dataclass(frozen=True)
@@ -157,8 +161,7 @@ class GripStiction:
         """The ties of K rigs (their strips, grippers and tie constraints, in order)."""
         if not len(strips) == len(gripper_bodies) == len(tie_ids):
             raise ValueError("one strip, gripper and tie per rig")
-        f = [2.0 * s.friction.mu_strip * s.friction.mu_gripper
-             / (s.friction.mu_strip + s.friction.mu_gripper) for s in strips]
+        f = [combined_friction(s.friction.mu_strip, s.friction.mu_gripper) for s in strips]
         return cls(plant=plant, strips=strips, gripper_bodies=gripper_bodies, tie_ids=tie_ids,
                    friction=f, x_T_G=X_GTc.rotation().matrix()[:, 0].copy())
 
@@ -247,23 +250,30 @@ class GripStiction:
         v_WQ = np.asarray(V_WG.Shift(p_WQ - X_WG.translation()).translational(), dtype=np.float64)
         return p_WP, p_WQ, v_WP, v_WQ
 
-    def tie_force_N(self, pc: Context, i: int) -> float:
-        """The tie's tension k (d - d0) + c d_dot (N; positive pulls P towards Q)."""
+    def _tie_forces(self, pc: Context, i: int) -> tuple[float, float]:
+        """(the tie's tension k (d - d0) + c d_dot, its force on the strip along the face's
+        x_T), N, from one reading of its ends."""
         params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
         p_WP, p_WQ, v_WP, v_WQ = self._points(pc, i)
         r = p_WQ - p_WP
         d = float(np.linalg.norm(r))
         d_dot = float(np.dot(r, v_WQ - v_WP)) / max(d, 1e-12)
-        return params.stiffness() * (d - params.distance()) + params.damping() * d_dot
+        tension = params.stiffness() * (d - params.distance()) + params.damping() * d_dot
+        x_T_W = self.plant.EvalBodyPoseInWorld(pc, self.gripper_bodies[i]).rotation().matrix() \
+            @ self.x_T_G
+        return tension, tension * float(np.dot(r, x_T_W)) / max(d, 1e-12)
+
+    def tie_force_N(self, pc: Context, i: int) -> float:
+        """The tie's tension k (d - d0) + c d_dot (N; positive pulls P towards Q)."""
+        return self._tie_forces(pc, i)[0]
 
     def tie_force_along_face_N(self, pc: Context, i: int) -> float:
         """The tie's force on the strip along the face's x_T (N, signed)."""
-        p_WP, p_WQ, _, _ = self._points(pc, i)
-        r = p_WQ - p_WP
-        x_T_W = self.plant.EvalBodyPoseInWorld(pc, self.gripper_bodies[i]).rotation().matrix() \
-            @ self.x_T_G
-        return self.tie_force_N(pc, i) * float(np.dot(r, x_T_W)) / max(
-            float(np.linalg.norm(r)), 1e-12)
+        return self._tie_forces(pc, i)[1]
+
+    def tied_force_along_face_N(self, pc: Context, i: int) -> float:
+        """``tie_force_along_face_N`` while rig i is tied, else 0 (the grip log's reading)."""
+        return self.tie_force_along_face_N(pc, i) if self.tied[i] else 0.0
 
     def slide_speed_m_per_s(self, pc: Context, i: int) -> float:
         """The gripped edge's speed along the face's x_T relative to the gripper (m/s)."""
@@ -273,8 +283,7 @@ class GripStiction:
         X_WL = self.plant.EvalBodyPoseInWorld(pc, last)
         V_WL = self.plant.EvalBodySpatialVelocityInWorld(pc, last)
         V_WG = self.plant.EvalBodySpatialVelocityInWorld(pc, grip)
-        p_WP = np.asarray(X_WL.multiply(np.array([float(self.strips[i].lengths_m[-1]), 0.0,
-                                                   0.0])), dtype=np.float64)
+        p_WP = np.asarray(X_WL.multiply(_edge_point_L(self.strips[i])), dtype=np.float64)
         v_WL = np.asarray(V_WL.Shift(p_WP - X_WL.translation()).translational(), dtype=np.float64)
         v_WG = np.asarray(V_WG.Shift(p_WP - X_WG.translation()).translational(), dtype=np.float64)
         v_rel = v_WL - v_WG
@@ -285,7 +294,7 @@ class GripStiction:
         pc = self.plant.GetMyMutableContextFromRoot(root)
         last = self.strips[i].bodies[-1]
         grip = self.gripper_bodies[i]
-        p_LP = np.array([float(self.strips[i].lengths_m[-1]), 0.0, 0.0])
+        p_LP = _edge_point_L(self.strips[i])
         X_GW = self.plant.EvalBodyPoseInWorld(pc, grip).inverse()
         p_GP = X_GW.multiply(self.plant.EvalBodyPoseInWorld(pc, last).multiply(p_LP))
         params = DistanceConstraintParams(last.index(), p_LP, grip.index(),

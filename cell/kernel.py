@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import cast
 
 import numpy as np
@@ -360,18 +361,15 @@ def run_rigs(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneG
             breakaway_speed_m_per_s=request.breakaway_speed_m_per_s,
             stiffness_N_per_m=COVERING_STIFFNESS_N_PER_M)
         lying.start(root)
-    ties: GripStiction | None = None
+    ties = None
     if all(rig.grip_tie is not None for rig in rigs):
-        stiction = GripStiction.for_rigs(plant, strips=[rig.strip for rig in rigs],
-                                         gripper_bodies=[rig.gripper_body for rig in rigs],
-                                         tie_ids=[cast(MultibodyConstraintId, rig.grip_tie)
-                                                  for rig in rigs], X_GTc=X_GTc)
-        stiction.start(root)
-        ties = stiction
+        ties = GripStiction.for_rigs(plant, strips=[rig.strip for rig in rigs],
+                                     gripper_bodies=[rig.gripper_body for rig in rigs],
+                                     tie_ids=[cast(MultibodyConstraintId, rig.grip_tie)
+                                              for rig in rigs], X_GTc=X_GTc)
+        ties.start(root)
         if grip is not None and request.sensor_rig is not None:
-            k_tie = request.sensor_rig
-            grip.tie_force = lambda: (stiction.tie_force_along_face_N(pc, k_tie)
-                                      if stiction.tied[k_tie] else 0.0)
+            grip.tie_force = partial(ties.tied_force_along_face_N, pc, request.sensor_rig)
     elif any(rig.grip_tie is not None for rig in rigs):
         raise ValueError("either every rig of a run has a grip tie or none has")
     simulator.Initialize()
