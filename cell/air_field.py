@@ -22,6 +22,7 @@ from dexlift.cell.air_laws import (
     jet_force_bound_N,
     leak_factor,
     rim_momentum_flux_N,
+    supply_flow_m3_per_s,
 )
 from dexlift.cell.strip import Strip
 
@@ -44,8 +45,9 @@ def heights_along_face(nodes: NDArray[np.complex128], x_T: NDArray[np.complex128
     h = 0 there."""
     rel = nodes - p_STc[:, None]
     s_n = np.maximum.accumulate((rel * x_T.conjugate()[:, None]).real[:, ::-1], axis=1)
-    h_n = np.clip((rel * z_T.conjugate()[:, None]).real[:, ::-1] - half_thickness_m, 0.0,
-                  cap_m)
+    # np.minimum(np.maximum(.)) is np.clip without its Python wrapper (the same values)
+    h_n = np.minimum(np.maximum((rel * z_T.conjugate()[:, None]).real[:, ::-1]
+                                - half_thickness_m, 0.0), cap_m)
     out = np.empty((s_n.shape[0], s_query_m.size))
     for k in range(s_n.shape[0]):
         out[k] = np.interp(s_query_m, s_n[k], h_n[k], left=cap_m, right=cap_m)
@@ -111,6 +113,11 @@ class AirField:
         self._s_rim = c.face_radius_m * np.cos((np.arange(RIM_SAMPLES) + 0.5) * np.pi
                                                 / RIM_SAMPLES)
         self._rim_weight = c.rim_opening_weight
+        # law 5's permeance K of this thickness, and its supply flow memoised (``_leak``)
+        self._permeance = c.permeance_ref_m_per_sPa * c.permeance_ref_thickness_m \
+            / s0.thickness_m
+        self._leak_P = float("nan")
+        self._leak_Q = 0.0
         # laws 2 and 6 at one pressure, memoised (``_laws_at``)
         self._law_P = float("nan")
         self._law = (0.0, 0.0, 0.0, 0.0)
@@ -171,14 +178,25 @@ class AirField:
             return suction, np.zeros(s.shape, dtype=np.complex128)
         return suction, self._jet(e, s, z, abs_s, zTc, x_T, t, drag, jet_bound)
 
+    def _leak(self, F0_N: FloatArray, P: float) -> FloatArray:
+        """``air_laws.leak_factor`` of the leak-free suctions F0 (K,) at pressure P, with the
+        supply flow memoised per pressure (the same values)."""
+        if self._leak_P != P:
+            self._leak_Q = supply_flow_m3_per_s(P, self._c)
+            self._leak_P = P
+        if self._leak_Q <= 0.0:
+            return leak_factor(F0_N, P, self._thickness, self._c)
+        F0 = np.maximum(F0_N, 0.0)
+        return 2.0 / (1.0 + np.sqrt(1.0 + 4.0 * self._permeance * F0 / self._leak_Q))
+
     def mean_exit_gap(self, nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
                       z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128]) -> FloatArray:
         """g_e (K,) of law 4: the strips' mean flow gap around the rim, g_s + beta x the mean
         opening (m)."""
         g_rim = heights_along_face(nodes, x_T, z_T, p_STc, self._s_rim,
                                    half_thickness_m=self._half_t, cap_m=self._uncovered)
-        return np.asarray(self._rim_weight * np.mean(g_rim, axis=1) + self._standoff,
-                          dtype=np.float64)
+        # np.add.reduce / M is np.mean without its Python wrapper (the same values)
+        return self._rim_weight * (np.add.reduce(g_rim, axis=1) / RIM_SAMPLES) + self._standoff
 
     def _suction(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
                  s: FloatArray, z: FloatArray, inside: NDArray[np.bool_],
@@ -197,7 +215,7 @@ class AirField:
         F = np.zeros(s.shape)
         F[kk, ii] = w * (A / (g * g)) * (1.0 - g_star / g)
         if self._is_porous:
-            F *= leak_factor(F.sum(axis=1), P, self._thickness, self._c)[:, None]
+            F *= self._leak(F.sum(axis=1), P)[:, None]
         return -F * z_T[:, None]
 
     def _jet(self, e: NDArray[np.complex128], s: FloatArray, z: FloatArray, abs_s: FloatArray,

@@ -44,8 +44,10 @@ Assumptions (named):
   along y_T vanish). ``cell.grip_log`` logs the grid's net normal force and the tangential
   magnitude instead, so its margin f N_c / T_c is the criterion's only where the strip lies
   flat on the grid.
-- The loads are one step's (the plant's sampled contact results at the check): a one-step
-  spike above the limit lets go.
+- The loads are one step's (the plant's contact results at the check: with sampled output
+  ports, the default scenario's, those of the step that ended there; unsampled, the ``study``
+  scenario's, those of the step that starts there, from the solve that step then reuses): a
+  one-step spike above the limit lets go.
 - The tie's stiffness ``TIE_STIFFNESS_N_PER_M`` (500 N/m) is an ESTIMATE: a few tenths of a
   millimetre of elastic yield at the grip's loads (0.05-0.3 N), the order of a woven fabric's
   shear compliance on a grid; it is soft enough for SAP's compliant regime, so that its force
@@ -185,13 +187,14 @@ class GripStiction:
         whose strip left the gripper) and ties each strip that touches the gripper, slides
         slowly and is loaded clearly below the limit (module docstring)."""
         pc = self.plant.GetMyContextFromRoot(root)
-        normal, tangential = self.gripper_loads_N(pc)
+        x_T_W = self._faces_x_T_W(pc)
+        normal, tangential = self._loads_N(pc, x_T_W)
         for i in range(len(self.strips)):
             if i in self.excluded:
                 continue
             limit = self.friction[i] * normal[i]
             if self.tied[i]:
-                load = tangential[i] + self.tie_force_along_face_N(pc, i)
+                load = tangential[i] + self._tie_forces(pc, i, x_T_W[i])[1]
                 if normal[i] <= 0.0 or abs(load) > limit:
                     self._untie(root, i, force_N=load, limit_N=limit)
             elif (normal[i] > 0.0 and abs(tangential[i]) < RETIE_LOAD_FRACTION * limit
@@ -203,12 +206,23 @@ class GripStiction:
         the point contacts' forces on the strip along their normals, pushing it off the
         gripper) and their sum along the face's x_T (N, signed), from the plant's contact
         results; the tie's force is not in them."""
+        return self._loads_N(pc, self._faces_x_T_W(pc))
+
+    def _face_x_T_W(self, pc: Context, i: int) -> FloatArray:
+        """Gripper i's face axis x_T in W."""
+        return self.plant.EvalBodyPoseInWorld(pc, self.gripper_bodies[i]).rotation().matrix() \
+            @ self.x_T_G
+
+    def _faces_x_T_W(self, pc: Context) -> list[FloatArray]:
+        """Each gripper's face axis x_T in W."""
+        return [self._face_x_T_W(pc, i) for i in range(len(self.gripper_bodies))]
+
+    def _loads_N(self, pc: Context, x_T_W: list[FloatArray]) -> tuple[FloatArray, FloatArray]:
+        """``gripper_loads_N`` with the faces' x_T in W given."""
         results = cast(ContactResults, self.plant.get_contact_results_output_port().Eval(pc))
         normal = np.zeros(len(self.strips))
         tangential = np.zeros(len(self.strips))
         owner = self._owners()
-        x_T_W = [self.plant.EvalBodyPoseInWorld(pc, g).rotation().matrix() @ self.x_T_G
-                 for g in self.gripper_bodies]
         for k in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(k)
             pair = owner.get((int(info.bodyA_index()), int(info.bodyB_index())))
@@ -233,11 +247,12 @@ class GripStiction:
                     self._owner_map[(int(body.index()), g)] = (i, False)
         return self._owner_map
 
-    def _points(self, pc: Context, i: int) -> tuple[FloatArray, FloatArray, FloatArray,
-                                                     FloatArray]:
+    def _points(self, pc: Context, i: int, params: DistanceConstraintParams | None = None,
+                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """(p_WP, p_WQ, v_WP, v_WQ): the tie's ends and their velocities in W (Q as a point of
-        the gripper body)."""
-        params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
+        the gripper body), for its parameters ``params`` (None: read from the context)."""
+        if params is None:
+            params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
         last = self.strips[i].bodies[-1]
         grip = self.gripper_bodies[i]
         X_WL = self.plant.EvalBodyPoseInWorld(pc, last)
@@ -250,17 +265,18 @@ class GripStiction:
         v_WQ = np.asarray(V_WG.Shift(p_WQ - X_WG.translation()).translational(), dtype=np.float64)
         return p_WP, p_WQ, v_WP, v_WQ
 
-    def _tie_forces(self, pc: Context, i: int) -> tuple[float, float]:
+    def _tie_forces(self, pc: Context, i: int, x_T_W: FloatArray | None = None,
+                    ) -> tuple[float, float]:
         """(the tie's tension k (d - d0) + c d_dot, its force on the strip along the face's
-        x_T), N, from one reading of its ends."""
+        x_T), N, from one reading of its ends (``x_T_W``: the face's x_T in W, if known)."""
         params = self.plant.GetDistanceConstraintParams(pc, self.tie_ids[i])
-        p_WP, p_WQ, v_WP, v_WQ = self._points(pc, i)
+        p_WP, p_WQ, v_WP, v_WQ = self._points(pc, i, params)
         r = p_WQ - p_WP
-        d = float(np.linalg.norm(r))
+        d = math.sqrt(float(r.dot(r)))  # np.linalg.norm's own formula for a real vector
         d_dot = float(np.dot(r, v_WQ - v_WP)) / max(d, 1e-12)
         tension = params.stiffness() * (d - params.distance()) + params.damping() * d_dot
-        x_T_W = self.plant.EvalBodyPoseInWorld(pc, self.gripper_bodies[i]).rotation().matrix() \
-            @ self.x_T_G
+        if x_T_W is None:
+            x_T_W = self._face_x_T_W(pc, i)
         return tension, tension * float(np.dot(r, x_T_W)) / max(d, 1e-12)
 
     def tie_force_N(self, pc: Context, i: int) -> float:

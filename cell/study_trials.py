@@ -10,8 +10,8 @@ scenario's. Trial models (``MODELS``):
 - ``planar`` (default): ``cell.lift_sim.simulate_lift`` with the kinematic planar carrier: the
   gripper follows the method's TCP path exactly; the placement noise acts along the strip
   only (its x offset shifts the path relative to the strip; y and yaw are out of the planar
-  model's plane and are not represented). Confirmations run side by side in one plant
-  (``cell.lift_batch``).
+  model's plane and are not represented). Confirmations run side by side in plants of at
+  most ``MAX_BATCH_COPIES`` copies each (``cell.lift_batch``).
 - ``cell``: ``cell.cell_sim.simulate_cell_lift``: the robot follows its verified plan for the
   nominal placement (planned once per process and method) while the strip lies displaced by
   all three noise components.
@@ -66,6 +66,13 @@ RELEASE_TAU_S = 4.0
 RELEASE_FLOOR_KPA = 1.0
 """The release ends when the pressure reaches this (kPa): a strip held below it gets P0 = 5."""
 _QUIET = LiftOptions(stop_when_dropped=True, visuals=False)
+MAX_BATCH_COPIES = 5
+"""The most copies ``planar_trials`` puts in one plant: more are split into plants of as equal
+sizes as can be. Drake's cost per copy grows with the plant (each contact's Jacobian spans
+every copy's velocities): 10 held copies of material 4, D, 95 kPa took 68.7 s in one plant,
+55.1 s in two of 5, 54.6 s in 4 + 3 + 3, 54.3 s in 6 + 4, 64.8 s in five of 2 and 10.0 s
+alone (session 11, docs/benchmarks.md). A copy's outcome does not depend on its mates beyond
+the contact solver's tolerance (``cell.lift_batch``)."""
 
 
 
@@ -215,15 +222,36 @@ def planar_trial(scenario: Scenario, material_number: int | None, method: str, p
 
 def planar_trials(scenario: Scenario, material_number: int | None, method: str,
                   pressure_kpa: float, seeds: list[int]) -> list[tuple[bool, str]]:
-    """Trials ``seeds`` at one pressure on planar carriers, simulated side by side in one plant
-    (``cell.lift_batch``): ``outcome`` per seed, as ``planar_trial`` would give it (to the
-    contact solver's tolerance)."""
-    paths = [nominal_path(scenario, material_number, method, placement_noise(scenario, s)[0])
-             for s in seeds]
-    out = simulate_lift_batch(material=scenario.material_of(material_number), method=method,
-                              pressure_kpa=pressure_kpa, seeds=seeds, paths=paths,
-                              scenario=scenario)
-    return [(o.held, o.lost_in) for o in out]
+    """Trials ``seeds`` at one pressure on planar carriers, simulated side by side in plants of
+    at most ``MAX_BATCH_COPIES`` copies (``cell.lift_batch``, ``batch_chunks``): ``outcome``
+    per seed, as ``planar_trial`` would give it (to the contact solver's tolerance)."""
+    out: list[tuple[bool, str]] = []
+    for chunk in batch_chunks(seeds):
+        paths = [nominal_path(scenario, material_number, method, placement_noise(scenario, s)[0])
+                 for s in chunk]
+        out += [(o.held, o.lost_in) for o in simulate_lift_batch(
+            material=scenario.material_of(material_number), method=method,
+            pressure_kpa=pressure_kpa, seeds=chunk, paths=paths, scenario=scenario)]
+    return out
+
+
+def batch_chunks(seeds: list[int], max_copies: int = MAX_BATCH_COPIES) -> list[list[int]]:
+    """``seeds`` in order, split into the fewest plants of at most ``max_copies`` copies, their
+    sizes differing by at most one."""
+    if max_copies < 1:
+        raise ValueError(f"max_copies must be 1 or more, got {max_copies}")
+    n = -(-len(seeds) // max_copies)
+    if n == 0:
+        return []
+    if n == 1:
+        return [list(seeds)]
+    size, extra = divmod(len(seeds), n)
+    out, start = [], 0
+    for i in range(n):
+        end = start + size + (i < extra)
+        out.append(list(seeds[start:end]))
+        start = end
+    return out
 
 
 _PLANS: dict = {}

@@ -1,5 +1,6 @@
 """Cost of K planar trials simulated side by side in one plant (``cell.lift_batch``) against K
-single lifts, measured in this run: the ratio behind ``bisect`` batching its confirmations.
+single lifts, measured in this run: the ratio behind ``bisect`` batching its confirmations, and
+behind ``planar_trials`` splitting more than ``MAX_BATCH_COPIES`` of them over several plants.
 
     python scripts/bench_batch.py [--quick] [--sizes 1 2 4 10] [--repeats 1] [--material 4]
                                   [--method D] [--pressure 135]
@@ -8,7 +9,9 @@ single lifts, measured in this run: the ratio behind ``bisect`` batching its con
 
 For each K, the wall time of one batch of trials (seeds 1..K) and of K = 1 (seed 1), median of
 ``--repeats``; prints each batch's cost in single lifts and the fit a + b K of that cost
-(least squares). The study scenario (20 links, 2 ms, 50 Hz judging).
+(least squares). For each K above ``cell.study_trials.MAX_BATCH_COPIES`` (5) it also times
+``planar_trials``, which splits them (``batch_chunks``: 10 as 5 + 5). The study scenario (20
+links, 2 ms, 50 Hz judging).
 
 ``--compare-parking``: one batch of 10 (seeds 1..10) with its lost strips parked
 (``cell.parking``, the default) and kept in the run (``park_lost=False``), alternately
@@ -27,7 +30,14 @@ import numpy as np
 
 from dexlift.cell.lift_batch import simulate_lift_batch
 from dexlift.cell.scenario import load_scenario
-from dexlift.cell.study_trials import nominal_path, placement_noise, planar_trial, planar_trials
+from dexlift.cell.study_trials import (
+    MAX_BATCH_COPIES,
+    batch_chunks,
+    nominal_path,
+    placement_noise,
+    planar_trial,
+    planar_trials,
+)
 
 
 def timed(fn) -> float:
@@ -92,14 +102,23 @@ def main() -> int:
     sc = load_scenario(name="study")
     n, m, p = args.material, args.method, args.pressure
     planar_trial(sc, n, m, 5.0, 1)  # imports and first-build costs out of the timings
-    cost = {}
+    cost, chunked = {}, {}
     for K in sorted(set(args.sizes) | {1}):
-        def run(K=K) -> None:
-            if K == 1:
+        seeds = list(range(1, K + 1))
+
+        def run(seeds=seeds) -> None:
+            if len(seeds) == 1:
                 planar_trial(sc, n, m, p, 1)
             else:
-                planar_trials(sc, n, m, p, list(range(1, K + 1)))
+                simulate_lift_batch(material=sc.material_of(n), method=m, pressure_kpa=p,
+                                    seeds=seeds, scenario=sc,
+                                    paths=[nominal_path(sc, n, m, placement_noise(sc, s)[0])
+                                           for s in seeds])
         cost[K] = statistics.median(timed(run) for _ in range(args.repeats))
+        if K > MAX_BATCH_COPIES:
+            chunked[K] = statistics.median(
+                timed(lambda seeds=seeds: planar_trials(sc, n, m, p, seeds))
+                for _ in range(args.repeats))
     single = cost[1]
     print(f"material {n}, method {m}, {p:g} kPa; one lift {single:.2f} s")
     for K, t in cost.items():
@@ -109,6 +128,10 @@ def main() -> int:
     y = np.array([cost[K] / single for K in cost])
     b, a = np.polyfit(Ks, y, 1)
     print(f"  fit: a batch of K costs {a:.2f} + {b:.2f} K single lifts")
+    for K, t in chunked.items():
+        sizes = " + ".join(str(len(c)) for c in batch_chunks(list(range(K))))
+        print(f"  K = {K:2d} in plants of {sizes} (planar_trials): {t:7.2f} s = "
+              f"{t / single:5.2f} single lifts, {cost[K] / t:.2f} x faster than one plant")
     return 0
 
 
