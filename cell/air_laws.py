@@ -162,7 +162,7 @@ class Calibration:
 
 
 CALIBRATION = Calibration(
-    flow_scale=1.9921495888066776, rim_opening_weight=0.26953125,
+    flow_scale=1.9921495888066776, rim_opening_weight=0.24609375,
     flow_trials=((8, True), (1, False), (2.8284, True), (1.6818, False), (2.181, True),
                 (1.9152, False), (2.0438, False), (2.1113, True), (2.0773, True), (2.5966, True),
                 (1.6618, False), (2.0773, True), (1.858, False), (1.9646, False), (2.0201, True),
@@ -170,24 +170,23 @@ CALIBRATION = Calibration(
                 (1.8841, False), (1.9374, False), (1.9646, False)),
     rim_trials=((1, False), (0, True), (0.5, False), (0.25, True), (0.375, False),
                 (0.3125, False), (0.28125, True), (0.296875, True), (0.304688, False),
-                (0.300781, True), (1, False), (0, True), (0.5, False), (0.25, True),
-                (0.375, False), (0.3125, False), (0.28125, False), (0.265625, True),
-                (0.273438, False), (0.269531, True), (1, False), (0, True), (0.5, False),
-                (0.25, True), (0.375, False), (0.3125, False), (0.28125, False), (0.265625, True),
-                (0.273438, False), (0.269531, True)))
+                (0.300781, True), (1, False), (0, True), (0.5, False), (0.25, False),
+                (0.125, True), (0.1875, True), (0.21875, True), (0.234375, True),
+                (0.242188, True), (0.246094, True), (1, False), (0, True), (0.5, False),
+                (0.25, False), (0.125, True), (0.1875, True), (0.21875, True), (0.234375, True),
+                (0.242188, True), (0.246094, True)))
 """The ONE place of the calibrated constants: the result of ``dexlift calibrate``
 (``cell.calibration.calibrate()``: the ``study`` scenario, kappa to 2 % in [1, 8] with beta = 1,
 then beta to 0.005 in [0, 1], then both refitted in turn: kappa 2.077 -> 1.992 -> 1.992, beta
-0.301 -> 0.270 -> 0.270; about 4 min), with its trials (value, lifted): method D lifts
+0.301 -> 0.246 -> 0.246; about 7 min), with its trials (value, lifted): method D lifts
 material 2 at 105 kPa from kappa = 1.99 on (Q = 68 L/min at 20 C), method A lifts it at
-125 kPa up to beta = 0.270 (and, there, fails at 120 kPa in the lift). History: session 10
-refitted beta for the grip's stiction (``cell.grip_stiction``, on by default; 0.203 -> 0.246,
-kappa's trials the same: D fails its calibration point in the grasp, the end drawn up across
-the gap); session 11 for the ``study`` scenario's unsampled output ports (the ties' check reads
-the contact forces of the step it precedes instead of the one it follows; 0.246 -> 0.270,
-kappa's trials again the same). The model without stiction, ``simulation.grip_stiction:
-false``, had kappa 1.99215 and beta 0.203125 (with sampled ports). Stored as found,
-unrounded."""
+125 kPa up to beta = 0.246 (and, there, fails at 120 kPa in the lift: at beta's former
+resolution, 0.02, the fit stopped at 0.234, where A already lifted at 120). Refitted in
+session 10 for the grip's stiction (``cell.grip_stiction``, on by default): kappa's trials are
+the same as without it (D fails its calibration point in the grasp, the end drawn up across
+the gap), beta rose to 0.246 from 0.203
+(the model without stiction, ``simulation.grip_stiction: false``, whose constants were kappa
+1.99215 and beta 0.203125). Stored as found, unrounded."""
 
 
 def calibrated_constants(**estimates: float) -> PneumaticConstants:

@@ -172,3 +172,11 @@ def payload_wrench(mass_kg: float, p_SC_S: FloatArray, R_WS: FloatArray,
     """
     F = mass_kg * g_m_per_s2 * np.asarray(R_WS).T @ np.array([0.0, 0.0, 1.0])
     return np.concatenate([F, np.cross(p_SC_S, F)])
+
+
+def payload_wrenches(mass_kg: float, p_SC_S: FloatArray, R_WS: FloatArray,
+                     g_m_per_s2: float = GRAVITY_M_PER_S2) -> FloatArray:
+    """``payload_wrench`` (n, 6) for n orientations R_WS (n, 3, 3) at once (the same values:
+    R_WS^T e_z is R_WS's last row)."""
+    F = (mass_kg * g_m_per_s2) * np.asarray(R_WS)[:, 2, :]
+    return np.concatenate([F, np.cross(p_SC_S, F)], axis=1)

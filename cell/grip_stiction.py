@@ -44,10 +44,15 @@ Assumptions (named):
   along y_T vanish). ``cell.grip_log`` logs the grid's net normal force and the tangential
   magnitude instead, so its margin f N_c / T_c is the criterion's only where the strip lies
   flat on the grid.
-- The loads are one step's (the plant's contact results at the check: with sampled output
-  ports, the default scenario's, those of the step that ended there; unsampled, the ``study``
-  scenario's, those of the step that starts there, from the solve that step then reuses): a
-  one-step spike above the limit lets go.
+- The loads are one step's: the plant's contact results at the check are those of the step that
+  ended there (sampled output ports, required: the scenario refuses unsampled ones with the
+  stiction), and the tie's k (d - d0) + c d_dot at the state that step reached is the force its
+  compliant constraint applied in that step (semi-implicit Euler: d_n+1 = d_n + dt d_dot_n+1),
+  so the two add up within one step. Unsampled ports would give the next step's contact
+  forces beside the last step's tie force: tried in session 11, 13 % faster on the study's
+  lifts, but it moved the calibration's beta from 0.246 to 0.270 and the study's A by +5 to
+  +15 kPa (T1's thresholds are that sensitive to the check's timing). A one-step spike above
+  the limit lets go.
 - The tie's stiffness ``TIE_STIFFNESS_N_PER_M`` (500 N/m) is an ESTIMATE: a few tenths of a
   millimetre of elastic yield at the grip's loads (0.05-0.3 N), the order of a woven fabric's
   shear compliance on a grid; it is soft enough for SAP's compliant regime, so that its force
@@ -105,12 +110,16 @@ def add_grip_tie(plant: MultibodyPlant, *, strip: Strip,
     do the same.
 
     Raises:
-        ValueError: the plant's contact approximation is TAMSI (no constraints)."""
+        ValueError: the plant's contact approximation is TAMSI (no constraints), or its output
+            ports are not sampled (module docstring: the loads are one step's)."""
     from pydrake.multibody.plant import DiscreteContactApproximation
 
     if plant.get_discrete_contact_approximation() == DiscreteContactApproximation.kTamsi:
         raise ValueError("simulation.grip_stiction needs a SAP contact approximation (lagged, "
                          "similar or sap), not tamsi")
+    if not plant.has_sampled_output_ports():
+        raise ValueError("simulation.grip_stiction needs plant_config.use_sampled_output_ports "
+                         "true (the tie's check reads the last step's contact forces)")
     return plant.AddDistanceConstraint(
         strip.bodies[-1], _edge_point_L(strip), gripper_body,
         np.zeros(3), TIE_ARM_M, TIE_STIFFNESS_N_PER_M, TIE_DAMPING_N_S_PER_M)

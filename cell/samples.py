@@ -19,7 +19,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame
 
-from dexlift.cell.ft_sensor import Nano17Spec, payload_wrench, quantise_many
+from dexlift.cell.ft_sensor import Nano17Spec, payload_wrench, payload_wrenches, quantise_many
 from dexlift.cell.judge import held_samples
 from dexlift.cell.rig import Rig
 from dexlift.cell.schedule import TcpSchedule
@@ -125,9 +125,8 @@ def sensor_table(F: FloatArray, states: RigStates, t: FloatArray, schedule: TcpS
     if payload is not None and states.R_W_payload is not None:
         k_tare = int(np.searchsorted(t, schedule.t_air_on_s - period_s - 1e-9))
         W0 = payload_wrench(payload.mass_kg, payload.p_com, states.R_W_payload[k_tare])
-        for k in range(len(t)):
-            wrench[k] -= payload_wrench(payload.mass_kg, payload.p_com,
-                                        states.R_W_payload[k]) - W0
+        wrench -= payload_wrenches(payload.mass_kg, payload.p_com,
+                                   states.R_W_payload[:len(t)]) - W0
     q, sat = quantise_many(wrench, spec)
     df = pd.DataFrame({name: q[:, i] for i, name in enumerate(
         ["Fx_N", "Fy_N", "Fz_N", "Tx_Nm", "Ty_Nm", "Tz_Nm"])})

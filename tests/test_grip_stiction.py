@@ -134,3 +134,24 @@ def test_tamsi_has_no_tie() -> None:
     sc = load_scenario(text="{plant_config: {discrete_contact_approximation: tamsi}, "
                             "simulation: {grip_stiction: false}}")
     assert not sc.simulation.grip_stiction
+
+
+def test_the_tie_needs_sampled_output_ports() -> None:
+    """The tie's check adds the last step's contact forces to the tie's force of that step, so
+    unsampled output ports are refused with the stiction (at scenario load, and by the tie's
+    builder for a plant made otherwise); without the stiction they load."""
+    from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+    from pydrake.systems.framework import DiagramBuilder
+
+    with pytest.raises(InputError, match=r"plant_config\.use_sampled_output_ports"):
+        load_scenario(text="{plant_config: {use_sampled_output_ports: false}}")
+    sc = load_scenario(text="{plant_config: {use_sampled_output_ports: false}, "
+                            "simulation: {grip_stiction: false}}")
+    assert not sc.plant_config.use_sampled_output_ports
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.002,
+                                                      use_sampled_output_ports=False),
+                                 DiagramBuilder())
+    from dexlift.cell.grip_stiction import add_grip_tie
+
+    with pytest.raises(ValueError, match="use_sampled_output_ports"):
+        add_grip_tie(plant, strip=None, gripper_body=None)  # type: ignore[arg-type]

@@ -20,6 +20,7 @@ from dexlift.cell.scenario import load_scenario
 from dexlift.cell.study_trials import (
     STEP_KPA,
     TrialModel,
+    batch_chunks,
     quasi_static_hold,
     quasi_static_trial,
     static_hold_pressure_kpa,
@@ -319,14 +320,14 @@ def test_batched_trials_match_single_runs():
     as one problem: agreement to its tolerance, not bits, and a stick-slip micro-slide of the
     lying part can flip at that tolerance: with the planner's time law, seed 4 alone slides
     0.16 mm more, once, 8.1 s in (under the old planar time law the paths agreed to 0.1 mm).
-    The single runs use the batch's plant configuration (output ports not sampled: a batch
-    reads none), so that the comparison is of the batching alone."""
+    Both sample the plant's output ports (the grip's ties read the last step's contact
+    results), so that the comparison is of the batching alone."""
     from dexlift.cell.lift_batch import simulate_lift_batch
     from dexlift.cell.lift_sim import simulate_lift
     from dexlift.cell.study_trials import nominal_path, placement_noise
 
     scenario = load_scenario(name="study").with_simulation(
-        num_links=12, hold_s=0.5, grasp_s=0.8).with_plant_config(use_sampled_output_ports=False)
+        num_links=12, hold_s=0.5, grasp_s=0.8)
     m = material(2)
     seeds = [3, 4]
     paths = [nominal_path(scenario, 2, "D", placement_noise(scenario, s)[0]) for s in seeds]
@@ -509,3 +510,23 @@ def test_a_lost_copy_is_parked_with_the_verdict_it_would_get():
         assert at.any() and p.samples.loc[at, floats].isna().all().all()
         assert not p.samples.loc[at, "held"].any()
         assert p.samples.loc[~at, floats].notna().all().all()
+
+
+def test_batch_chunks_split_evenly_in_order():
+    """More than MAX_BATCH_COPIES confirmations are split into the fewest plants, in order, their
+    sizes at most one apart; none left out or repeated."""
+    from dexlift.cell.study_trials import MAX_BATCH_COPIES
+
+    assert batch_chunks([]) == []
+    assert batch_chunks([7]) == [[7]]
+    assert [len(c) for c in batch_chunks(list(range(10)))] == [5, 5]
+    assert [len(c) for c in batch_chunks(list(range(11)))] == [4, 4, 3]
+    for n in range(1, 24):
+        seeds = list(range(100, 100 + n))
+        chunks = batch_chunks(seeds)
+        assert [s for c in chunks for s in c] == seeds
+        assert len(chunks) == -(-n // MAX_BATCH_COPIES)
+        assert max(map(len, chunks)) <= MAX_BATCH_COPIES
+        assert max(map(len, chunks)) - min(map(len, chunks)) <= 1
+    with pytest.raises(ValueError, match="max_copies"):
+        batch_chunks([1, 2], max_copies=0)

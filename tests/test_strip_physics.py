@@ -230,3 +230,25 @@ def test_generalized_air_forces_equal_the_per_link_spatial_forces() -> None:
     assert len(a) == len(b) > 100
     for col in ("Fx_N", "Fz_N", "Ty_Nm", "free_end_x_m", "z_m"):
         np.testing.assert_allclose(a[col], b[col], atol=1e-6, err_msg=col)
+
+
+def test_payload_wrenches_are_the_static_reaction_at_every_orientation() -> None:
+    """The sensor's payload compensation, for many orientations at once, against the closed
+    form: F = m g R_WS^T e_z (the parent holds the payload up), tau = p_SC x F; and the same
+    values as the one-orientation function."""
+    from scipy.spatial.transform import Rotation
+
+    from dexlift.cell.ft_sensor import payload_wrench, payload_wrenches
+    from dexlift.planning.materials import GRAVITY_M_PER_S2
+
+    m, p = 0.12, np.array([0.002, -0.001, 0.031])
+    R = Rotation.random(50, random_state=3).as_matrix()
+    R[0] = Rotation.from_euler("x", 90.0, degrees=True).as_matrix()
+    W = payload_wrenches(m, p, R)
+    for k in range(len(R)):
+        F = m * GRAVITY_M_PER_S2 * np.linalg.solve(R[k], [0.0, 0.0, 1.0])
+        assert np.allclose(W[k, :3], F, atol=1e-12)
+        assert np.allclose(W[k, 3:], np.cross(p, F), atol=1e-12)
+        assert np.array_equal(W[k], payload_wrench(m, p, R[k]))
+    # rotated 90 deg about x, the sensor's y axis points up: the reaction is +m g along y_S
+    assert np.allclose(W[0, :3], [0.0, m * GRAVITY_M_PER_S2, 0.0], atol=1e-12)

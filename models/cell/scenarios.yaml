@@ -24,9 +24,6 @@ angled:
 
 # The pressure study's scenario (`dexlift pressure` and `dexlift calibrate` use it by default):
 # the default cell with a 20-link strip, the study's speed/accuracy trade-off, and "held" judged
-# on the state sampled at 50 Hz (a trial reads no wrench); the plant's output ports unsampled
-# (the grip ties read its contact results every 10 ms, computed from the step's own solve, not
-# at every step) (docs/pressure-study.md).
+# on the state sampled at 50 Hz (a trial reads no wrench) (docs/pressure-study.md).
 study:
   simulation: {num_links: 20, sensor_rate_hz: 50.0}
-  plant_config: {use_sampled_output_ports: false}
