@@ -86,12 +86,14 @@ def estimate_value(name: str, factor: float) -> dict[str, float]:
 
 
 def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: int,
-                scenario: Scenario | None = None) -> dict:
-    """One row of the table: recalibrate with the estimate changed, then search A and D."""
+                scenario: Scenario | None = None,
+                flow_bracket: tuple[float, float] = (1.0, 8.0)) -> dict:
+    """One row of the table: recalibrate with the estimate changed (kappa bisected in
+    ``flow_bracket``), then search A and D."""
     t0 = time.perf_counter()
     estimates = {} if name == "nominal" else estimate_value(name, factor)
     sc = scenario_variant(scenario or calibration_scenario(), name, factor)
-    cal = calibrate(scenario=sc, estimates=estimates, rounds=1,
+    cal = calibrate(scenario=sc, estimates=estimates, rounds=1, flow_bracket=flow_bracket,
                     beta_start=CALIBRATION.rim_opening_weight)
     air = {**estimates, "flow_scale": cal.flow_scale,
            "rim_opening_weight": cal.rim_opening_weight}
@@ -122,18 +124,20 @@ def variant_row(*, name: str, factor: float, executor, confirm: int, base_seed: 
 def sensitivity_table(*, executor, confirm: int = 2, base_seed: int = 0,
                       estimates: tuple[str, ...] = ESTIMATES, nominal: bool = True,
                       static_friction_ratios: tuple[float, ...] = (),
-                      progress: Callable[[pd.DataFrame], None] | None = None) -> pd.DataFrame:
+                      progress: Callable[[pd.DataFrame], None] | None = None,
+                      flow_bracket: tuple[float, float] = (1.0, 8.0)) -> pd.DataFrame:
     """The nominal row (unless ``nominal`` is False), then each estimate at each of
     ``FACTORS`` (module docstring), then a ``STATIC_FRICTION`` row for each of
     ``static_friction_ratios`` (r = mu_s / mu_k, ``cell.breakaway``); ``progress`` gets the
-    table so far after each row."""
+    table so far after each row; ``flow_bracket`` is kappa's first bracket in every row (D must
+    fail at its low end and lift at its high end: a row where it does not is an error row)."""
     rows = []
     variants = [("nominal", 1.0)] if nominal else []
     variants += [(e, f) for e in estimates for f in FACTORS]
     for name, factor in variants + [(STATIC_FRICTION, r) for r in static_friction_ratios]:
         try:
             row = variant_row(name=name, factor=factor, executor=executor, confirm=confirm,
-                              base_seed=base_seed)
+                              base_seed=base_seed, flow_bracket=flow_bracket)
         except NoResultError as err:  # the calibration's bracket fails for this variant
             row = {"estimate": name, "factor": factor, "error": str(err)}
         rows.append(row)

@@ -9,11 +9,18 @@ Each estimate at -50 % and +50 %, the calibration redone, A and D searched on ma
 
 adds (here: only) a row per ratio mu_s / mu_k of the lying strip on the covering
 (``dexlift.cell.breakaway``), recalibrated the same way.
+
+    python scripts/sensitivity.py --only grid_standoff_m --flow-bracket 1 4 -o gs.csv
+
+gives kappa's bisection another first bracket (default 1 8): D's success on material 2 is not
+monotone in kappa everywhere (with g_s x 0.5 it lifts at 2 and 16 but loses the strip at the
+lift's start at 8), and a bracket whose high end fails is an error row.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -33,11 +40,18 @@ def main() -> int:
                     help="also a row for each mu_s / mu_k ratio R of the lying strip on the "
                          "covering (cell.breakaway; each in [1, 1.9]), recalibrated like the "
                          "others")
+    ap.add_argument("--flow-bracket", type=float, nargs=2, default=[1.0, 8.0],
+                    metavar=("LO", "HI"),
+                    help="kappa's first bracket (default 1 8): D must fail on material 2 at "
+                         "105 kPa at LO and lift at HI")
     ap.add_argument("-o", "--output", type=Path, required=True)
     args = ap.parse_args()
     try:
         for r in args.static_friction:
             checked_static_friction_ratio("--static-friction", r)
+        lo, hi = args.flow_bracket
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi <= 100.0):
+            raise BadFlagError(f"--flow-bracket: expected 0 < LO < HI <= 100, got {lo:g} {hi:g}")
     except BadFlagError as err:
         print(f"sensitivity.py: error: {err}", file=sys.stderr)
         return 2
@@ -58,7 +72,7 @@ def main() -> int:
         table = sensitivity_table(executor=ex, confirm=args.confirm,
                                   estimates=tuple(args.only), nominal=not args.no_nominal,
                                   static_friction_ratios=tuple(args.static_friction),
-                                  progress=show)
+                                  progress=show, flow_bracket=(lo, hi))
     write_with(args.output, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     print(f"wrote {args.output}", file=sys.stderr)
     return 0

@@ -35,6 +35,8 @@ def test_every_script_has_help(name):
     ("static_friction.py", ["--simulate", "--start", "/nonexistent/results.csv"], "--start"),
     ("sensitivity.py", ["--only", "--static-friction", "2.5", "-o", "/tmp/never.csv"],
      "--static-friction"),
+    ("sensitivity.py", ["--only", "--flow-bracket", "4", "2", "-o", "/tmp/never.csv"],
+     "--flow-bracket"),
     ("fig15_convergence.py", ["--pressures", "1,2"], "--pressures"),
     ("fig15_convergence.py", ["--pressures", "100,100,100,100", "--steps", "0.001"], "--steps"),
     ("bench_batch.py", ["--sizes", "0"], "--sizes"),
