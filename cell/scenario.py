@@ -278,21 +278,18 @@ one must be a finite number above 0."""
 
 
 def _validate_contact(scenario: Scenario) -> None:
-    """The contact approximation is Drake's and, with the grip's stiction, has constraints and
-    sampled output ports."""
-    config = scenario.plant_config
+    """Drake's contact approximation; with the grip's stiction, constraints and sampled ports."""
+    config, stiction = scenario.plant_config, scenario.simulation.grip_stiction
     if config.discrete_contact_approximation not in DISCRETE_CONTACT_APPROXIMATIONS:
         raise InputError("scenario plant_config.discrete_contact_approximation",
                          "one of " + ", ".join(DISCRETE_CONTACT_APPROXIMATIONS),
                          config.discrete_contact_approximation)
-    if scenario.simulation.grip_stiction and config.discrete_contact_approximation == "tamsi":
-        raise InputError("scenario simulation.grip_stiction",
-                         "false with plant_config.discrete_contact_approximation tamsi (TAMSI "
-                         "has no distance constraints, the grip's tie)", True)
-    if scenario.simulation.grip_stiction and not config.use_sampled_output_ports:
-        raise InputError("scenario plant_config.use_sampled_output_ports",
-                         "true with simulation.grip_stiction (the tie's check adds the contact "
-                         "forces of the step that ended to the tie's force of that step)", False)
+    if stiction and config.discrete_contact_approximation == "tamsi":
+        raise InputError("scenario simulation.grip_stiction", "false with plant_config."
+                         "discrete_contact_approximation tamsi (no constraints for the tie)", True)
+    if stiction and not config.use_sampled_output_ports:
+        raise InputError("scenario plant_config.use_sampled_output_ports", "true with "
+                         "simulation.grip_stiction (the tie adds the last step's contacts)", False)
 
 
 def validate(scenario: Scenario) -> Scenario:

@@ -71,7 +71,8 @@ MAX_BATCH_COPIES = 5
 sizes as can be. Drake's cost per copy grows with the plant (each contact's Jacobian spans
 every copy's velocities): 10 held copies of material 4, D, 95 kPa took 68.7 s in one plant,
 55.1 s in two of 5, 54.6 s in 4 + 3 + 3, 54.3 s in 6 + 4, 64.8 s in five of 2 and 10.0 s
-alone (session 11, docs/benchmarks.md). A copy's outcome does not depend on its mates beyond
+alone (session 11, measured with the plant's output ports unsampled, a configuration then
+tried and dropped; docs/benchmarks.md). A copy's outcome does not depend on its mates beyond
 the contact solver's tolerance (``cell.lift_batch``)."""
 
 
