@@ -1,6 +1,6 @@
 """Parking the lost strips of a batch: a copy whose strip is lost stops costing its batch mates.
 
-A pressure search runs a pressure's confirmation trials side by side in one plant
+A pressure search runs a pressure's confirmation trials side by side in plants of up to five
 (``cell.lift_batch``); a copy that has lost its strip would otherwise be simulated to the end of
 the batch, its strip sliding and tumbling on the covering, every step paying for its contacts.
 Once the judge's samples show it lost (not held at a sample after the lift began: the judge's

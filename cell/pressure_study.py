@@ -12,9 +12,9 @@ Protocols (5 kPa resolution, the paper's Sec. II-B):
 - ``bisect``: the same criterion (the first trial and the 10 more all succeed at P, on the same
   5 kPa grid above P0), assuming each trial's success is monotone in P (which the ``paper``
   protocol does not): trial 0's threshold by growing steps from below and bisection, then the
-  confirmations together at that pressure (one batch of simulations in one plant,
-  ``cell.lift_batch``, where the model has one: ``planar``), those failing raised 5 kPa at a
-  time, together; trials that succeeded at a lower pressure are not rerun
+  confirmations together at that pressure (batches of simulations in plants of at most five,
+  ``cell.study_trials.planar_trials``, where the model has them: ``planar``), those failing
+  raised 5 kPa at a time, together; trials that succeeded at a lower pressure are not rerun
   (``bisect_protocol``).
 
 A search is one task (``search_task``), so searches run in parallel on any
