@@ -45,7 +45,8 @@ def heights_along_face(nodes: NDArray[np.complex128], x_T: NDArray[np.complex128
     h = 0 there."""
     rel = nodes - p_STc[:, None]
     s_n = np.maximum.accumulate((rel * x_T.conjugate()[:, None]).real[:, ::-1], axis=1)
-    # np.minimum(np.maximum(.)) is np.clip without its Python wrapper (the same values)
+    # np.minimum(np.maximum(.)) is np.clip without its Python wrapper (the same values here:
+    # they differ only at -0.0, which x - half_thickness_m > 0 cannot give)
     h_n = np.minimum(np.maximum((rel * z_T.conjugate()[:, None]).real[:, ::-1]
                                 - half_thickness_m, 0.0), cap_m)
     out = np.empty((s_n.shape[0], s_query_m.size))

@@ -124,6 +124,8 @@ def sensor_table(F: FloatArray, states: RigStates, t: FloatArray, schedule: TcpS
     wrench = F[:, :6].copy()
     if payload is not None and states.R_W_payload is not None:
         k_tare = int(np.searchsorted(t, schedule.t_air_on_s - period_s - 1e-9))
+        if len(states.R_W_payload) < len(t):
+            raise ValueError("fewer payload orientations than samples")
         W0 = payload_wrench(payload.mass_kg, payload.p_com, states.R_W_payload[k_tare])
         wrench -= payload_wrenches(payload.mass_kg, payload.p_com,
                                    states.R_W_payload[:len(t)]) - W0

@@ -168,7 +168,8 @@ class Scenario:
                 raise InputError(f"scenario plant_config.{name}", "a MultibodyPlantConfig field",
                                  detail="unknown field")
             setattr(config, name, value)
-        return dc.replace(self, plant_config=config)
+        _validate_contact(replaced := dc.replace(self, plant_config=config))
+        return replaced
 
     def strip_placement(self) -> StripPlacement:
         p = self.placement

@@ -131,7 +131,7 @@ def main() -> int:
     for K, t in chunked.items():
         sizes = " + ".join(str(len(c)) for c in batch_chunks(list(range(K))))
         print(f"  K = {K:2d} in plants of {sizes} (planar_trials): {t:7.2f} s = "
-              f"{t / single:5.2f} single lifts, {cost[K] / t:.2f} x faster than one plant")
+              f"{t / single:5.2f} single lifts; one plant's time / this: {cost[K] / t:.2f}")
     return 0
 
 
