@@ -72,7 +72,9 @@ sizes as can be. Drake's cost per copy grows with the plant (each contact's Jaco
 every copy's velocities): 10 held copies of material 4, D, 95 kPa took 68.7 s in one plant,
 55.1 s in two of 5, 54.6 s in 4 + 3 + 3, 54.3 s in 6 + 4, 64.8 s in five of 2 and 10.0 s
 alone (session 11, measured with the plant's output ports unsampled, a configuration then
-tried and dropped; docs/benchmarks.md). A copy's outcome does not depend on its mates beyond
+tried and dropped); with them sampled, as shipped, 60.0 s in one plant against 55.4 s in two
+(1.08 x; ``scripts/bench_batch.py --sizes 10 --material 4 --method D --pressure 95``, beside
+one other job; docs/benchmarks.md). A copy's outcome does not depend on its mates beyond
 the contact solver's tolerance (``cell.lift_batch``)."""
 
 
