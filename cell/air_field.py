@@ -11,10 +11,12 @@ Drake system.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from dexlift.cell.air_kernel import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL, air_step
 from dexlift.cell.air_laws import (
     PneumaticConstants,
     face_weight_table,
@@ -30,6 +32,21 @@ FloatArray = NDArray[np.float64]
 
 RIM_SAMPLES = 24
 """Rim angles over the half circle at which law 4 reads the strip's exit gap."""
+MAX_LINKS = 64
+"""The most links ``AirField.step`` runs compiled (the kernel's row sums are numpy's pairwise
+sums of up to 64 complex items); longer strips run the numpy reference."""
+
+
+class StepForces(NamedTuple):
+    """One step's air forces on K strips of N links."""
+
+    total: NDArray[np.complex128]
+    """Suction + jet + vibration on every link (K, N), complex x + i z in S (N)."""
+    gen: FloatArray
+    """The strips' generalized forces J^T F (K, nq)."""
+    reaction_S: FloatArray | None
+    """The suction's reaction on each gripper, rows [tau; f] (K, 6) in S about the gripper
+    body's origin (N m, N); None if no gripper has suction."""
 
 
 
@@ -117,6 +134,12 @@ class AirField:
         # law 5's permeance K of this thickness, and its supply flow memoised (``_leak``)
         self._permeance = c.permeance_ref_m_per_sPa * c.permeance_ref_thickness_m \
             / s0.thickness_m
+        # the kernel's geometry (``cell.air_kernel.air_step``'s ``geo``)
+        self._geo = np.array([s0.thickness_m, c.face_radius_m, c.grid_standoff_m, c.exit_gap_m,
+                              c.jet_spread_tan, c.uncovered_gap_m, c.rim_opening_weight,
+                              self._permeance, self._jet_scale])
+        self._tables = (self._ell, self._half_ell, self._s_tab, self._G_tab, self._s_rim)
+        self._rules = (self._is_porous, NUMPY_FUSES_CMUL, NUMPY_CABS_MODE)
         self._leak_P = float("nan")
         self._leak_Q = 0.0
         # laws 2 and 6 at one pressure, memoised (``_laws_at``)
@@ -144,6 +167,68 @@ class AirField:
             self._law = (A, g_star, jet_force_bound_N(P, c), J0 * self._drag_per_J0)
             self._law_P = P
         return self._law
+
+    def step_reference(self, Q: FloatArray, x_T: NDArray[np.complex128],
+                       z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128],
+                       p_SG: NDArray[np.complex128], y_SG: FloatArray, t: float,
+                       ) -> StepForces | None:
+        """One plant step's air forces on the K strips, with numpy: the reference form of
+        ``step`` (None while the air is off).
+
+        ``Q`` (K, nq): the strips' positions; ``x_T``, ``z_T``, ``p_STc`` (K,): each gripper's
+        classic TCP axes and origin in S's x-z plane; ``p_SG`` (K,) and ``y_SG`` (K,): its body
+        origin there and its y_S."""
+        e, nodes, centres = self._strip.planar_kinematics(Q)
+        forces = self.link_forces(e, nodes, centres, x_T, z_T, p_STc, t)
+        if forces is None:
+            return None
+        suction, jet = forces
+        f = suction + jet
+        # J^T F of each planar chain: the root's (x_S, z_S) take the sum of the forces, the
+        # root angle and joint j (about -y_S at node j, positive lifting) the moment of the
+        # forces on links j ... N-1 about node j, sum Im(conj(c - n_j) f).
+        F = np.add.accumulate(f[:, ::-1], axis=1)[:, ::-1]
+        M_n = np.add.accumulate((centres.conjugate() * f).imag[:, ::-1], axis=1)[:, ::-1]
+        gen = np.empty(Q.shape)
+        gen[:, 0] = F[:, 0].real
+        gen[:, 1] = F[:, 0].imag
+        np.subtract(M_n, (nodes[:, :-1].conjugate() * F).imag, out=gen[:, 2:])
+        # The reaction -suction at the link centres (y_S = 0), about each gripper's origin (at
+        # y_S = y_G), in S: rows (K, 6) [tau; f], None where no gripper has suction.
+        F_G = -suction.sum(axis=1)
+        w_S = None
+        if F_G.any():
+            m_y = (suction * (centres - p_SG[:, None]).conjugate()).imag.sum(axis=1)
+            ry = -y_SG
+            w_S = np.zeros((Q.shape[0], 6))
+            w_S[:, 0] = ry * F_G.imag
+            w_S[:, 1] = m_y
+            w_S[:, 2] = -ry * F_G.real
+            w_S[:, 3] = F_G.real
+            w_S[:, 5] = F_G.imag
+        return StepForces(f, gen, w_S)
+
+    def step(self, Q: FloatArray, x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
+             p_STc: NDArray[np.complex128], p_SG: NDArray[np.complex128], y_SG: FloatArray,
+             t: float) -> StepForces | None:
+        """``step_reference``'s result, bit for bit, from the compiled kernel
+        (``cell.air_kernel.air_step``; the reference itself for more than ``MAX_LINKS`` links
+        or a porous leak at no supply flow)."""
+        P = self.pressure_at(t)
+        if P <= 0.0:
+            return None
+        A, g_star, jet_bound, drag = self._laws_at(P)
+        flow = self._supply_flow(P) if self._is_porous else 1.0
+        if Q.shape[1] - 2 > MAX_LINKS or flow <= 0.0:
+            return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
+        k = int(t * self._vib_rate) % self._xi.shape[0]
+        law = np.array([A, g_star, jet_bound, drag, flow])
+        c = np.ascontiguousarray
+        frames = tuple(c(v, np.complex128) for v in (x_T, z_T, p_STc, p_SG))
+        f, gen, w_S, any_reaction = air_step(
+            c(Q, np.float64), frames, c(y_SG, np.float64), self._xi[k], self._tables,
+            self._geo, law, drag * self._i_turbulence, self._rules)
+        return StepForces(f, gen, w_S if any_reaction else None)
 
     def link_forces(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
                     centres: NDArray[np.complex128], x_T: NDArray[np.complex128],
@@ -179,13 +264,17 @@ class AirField:
             return suction, np.zeros(s.shape, dtype=np.complex128)
         return suction, self._jet(e, s, z, abs_s, zTc, x_T, t, drag, jet_bound)
 
-    def _leak(self, F0_N: FloatArray, P: float) -> FloatArray:
-        """``air_laws.leak_factor`` of the leak-free suctions F0 (K,) at pressure P, with the
-        supply flow memoised per pressure (the same values)."""
+    def _supply_flow(self, P: float) -> float:
+        """Law 1's supply flow Q(P) (m^3/s), memoised per pressure."""
         if self._leak_P != P:
             self._leak_Q = supply_flow_m3_per_s(P, self._c)
             self._leak_P = P
-        if self._leak_Q <= 0.0:
+        return self._leak_Q
+
+    def _leak(self, F0_N: FloatArray, P: float) -> FloatArray:
+        """``air_laws.leak_factor`` of the leak-free suctions F0 (K,) at pressure P, with the
+        supply flow memoised per pressure (the same values)."""
+        if self._supply_flow(P) <= 0.0:
             return leak_factor(F0_N, P, self._thickness, self._c)
         F0 = np.maximum(F0_N, 0.0)
         return 2.0 / (1.0 + np.sqrt(1.0 + 4.0 * self._permeance * F0 / self._leak_Q))

@@ -13,6 +13,7 @@ the strip at every step.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import NamedTuple, cast
 
@@ -31,6 +32,25 @@ from dexlift.cell.air_laws import PneumaticConstants, calibrated_constants
 from dexlift.cell.strip import Strip
 
 FloatArray = NDArray[np.float64]
+
+AIR_KERNELS = ("compiled", "numpy")
+"""How ``PneumaticGripper`` computes a step's air forces: ``compiled`` (``cell.air_kernel``,
+numba; the default) or ``numpy`` (``AirField.step_reference``, the laws' reference form). The
+same forces bit for bit (``tests/test_air_kernel.py``); ``numpy`` is for checking and for
+measuring the kernel (``scripts/bench_air_kernel.py``)."""
+
+
+def air_kernel_choice(kernel: str | None = None) -> str:
+    """``kernel``, or if None the environment's ``DEXLIFT_AIR_KERNEL``, else ``compiled``.
+
+    Raises:
+        ValueError: not one of ``AIR_KERNELS``.
+    """
+    choice = kernel if kernel is not None else os.environ.get("DEXLIFT_AIR_KERNEL", "compiled")
+    if choice not in AIR_KERNELS:
+        raise ValueError(f"DEXLIFT_AIR_KERNEL must be one of {', '.join(AIR_KERNELS)}, "
+                         f"got {choice!r}")
+    return choice
 
 
 class PneumaticGripper(LeafSystem):
@@ -93,6 +113,9 @@ class PneumaticGripper(LeafSystem):
             release: (t_start_s, tau_s): from t_start_s on, the supply pressure decays as
                 exp(-(t - t_start_s) / tau_s) (a slow release at a constant relative rate, to
                 find the least holding pressure; ``cell.pressure_study``). None: it stays at P.
+
+        The step's forces are computed as ``air_kernel_choice()`` says (the environment's
+        ``DEXLIFT_AIR_KERNEL``; ``compiled`` by default): the same forces either way.
         """
         super().__init__()
         strips, bodies, seeds = _batch(strip, gripper_body, seed)
@@ -101,6 +124,7 @@ class PneumaticGripper(LeafSystem):
         self._K = len(strips)
         self._strip = strips[0]
         self._t_on = float(t_air_on_s)
+        self._kernel = air_kernel_choice()
         self._field = AirField(constants=c, strip=strips[0], pressure_kpa=pressure_kpa,
                                porous=porous, redirect=redirect, t_air_on_s=t_air_on_s,
                                duration_s=duration_s, seeds=seeds, release=release)
@@ -211,37 +235,13 @@ class PneumaticGripper(LeafSystem):
         p_STc = plane[:, 2] + self._p_SW_xz
         p_SG = plane[:, 3] + self._p_SW_xz
         y_SG = A[:, :, 3] @ self._R_SW[1] + self._p_SW[:, 1]
-        e, nodes, centres = self._strip.planar_kinematics(q)
-        forces = self._field.link_forces(e, nodes, centres, x_T, z_T, p_STc, t)
+        step = self._field.step if self._kernel == "compiled" else self._field.step_reference
+        forces = step(q, x_T, z_T, p_STc, p_SG, y_SG, t)
         if forces is None:
             value.set_value(_NO_FORCES)
             return
-        suction, jet = forces
-        f = suction + jet
-        # J^T F of each planar chain: the root's (x_S, z_S) take the sum of the forces, the
-        # root angle and joint j (about -y_S at node j, positive lifting) the moment of the
-        # forces on links j ... N-1 about node j, sum Im(conj(c - n_j) f).
-        F = np.add.accumulate(f[:, ::-1], axis=1)[:, ::-1]
-        M_n = np.add.accumulate((centres.conjugate() * f).imag[:, ::-1], axis=1)[:, ::-1]
-        gen = np.empty((self._K, self._nq))
-        gen[:, 0] = F[:, 0].real
-        gen[:, 1] = F[:, 0].imag
-        np.subtract(M_n, (nodes[:, :-1].conjugate() * F).imag, out=gen[:, 2:])
-        # The reaction -suction at the link centres (y_S = 0), about each gripper's origin (at
-        # y_S = y_G), in S, then in W: rows (K, 6) [tau; f], zero where there is no suction.
-        F_G = -suction.sum(axis=1)
-        reaction = None
-        if F_G.any():
-            m_y = (suction * (centres - p_SG[:, None]).conjugate()).imag.sum(axis=1)
-            ry = -y_SG
-            w_S = np.zeros((self._K, 6))
-            w_S[:, 0] = ry * F_G.imag
-            w_S[:, 1] = m_y
-            w_S[:, 2] = -ry * F_G.real
-            w_S[:, 3] = F_G.real
-            w_S[:, 5] = F_G.imag
-            reaction = w_S @ self._R_WS6.T
-        value.set_value(_AirForces(f, gen, reaction))
+        reaction = None if forces.reaction_S is None else forces.reaction_S @ self._R_WS6.T
+        value.set_value(_AirForces(forces.total, forces.gen, reaction))
 
     def _calc_generalized(self, context: Context, output: BasicVector) -> None:
         air = cast(_AirForces, self._cache.Eval(context))

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BENCHMARKS = ["bench_catenary.py", "bench_planning.py", "bench_lift_sim.py", "bench_batch.py",
-              "bench_pressure.py"]
+BENCHMARKS = ["bench_catenary.py", "bench_planning.py", "bench_air_kernel.py", "bench_lift_sim.py",
+              "bench_batch.py", "bench_pressure.py"]
 
 
 def main() -> int:

@@ -1,0 +1,246 @@
+"""The air field's step compiled with numba: the numpy reference's arithmetic, in one call per
+plant step.
+
+``air_step`` computes what ``cell.air_field.AirField.step_reference`` computes (the strips'
+planar kinematics, laws 2-8 on every link, the chains' generalized forces J^T F and the
+suction's reactions on the grippers) from the same inputs, operation for operation in the
+reference's order and with numpy's own rules for complex products, absolute values, row sums
+and interpolation (``cell.numpy_rules``), so its results are the reference's **bit for bit**
+(tested: ``tests/test_air_kernel.py``; exp(i phi) = cos phi + i sin phi, as libm's cexp gives
+it for a purely imaginary argument). The numpy reference stays the readable statement of the
+laws (``cell.air_field``) and this kernel's oracle; the pneumatic system runs this one
+(``cell.pneumatic.AIR_KERNELS``). Compiled on first use and cached on disk (numba's
+``cache=True``: about 15 s once per machine).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from dexlift.cell.numpy_rules import (
+    NUMPY_CABS_MODE,
+    NUMPY_FUSES_CMUL,
+    cabs,
+    cmul,
+    interp,
+    pairwise_sum,
+    pairwise_sum_complex,
+)
+
+__all__ = ["NUMPY_CABS_MODE", "NUMPY_FUSES_CMUL", "air_step"]
+
+
+@njit(cache=True)
+def _mean_exit_gap(nodes: np.ndarray, xT: complex, zT: complex, pT: complex,
+                   s_rim: np.ndarray, half_t: float, cap: float, rim_weight: float,
+                   standoff: float, fused: bool) -> float:
+    """``AirField.mean_exit_gap`` of one strip (its nodes, free end first)."""
+    n = nodes.shape[0]
+    s_n = np.empty(n)
+    h_n = np.empty(n)
+    for m in range(n):  # from the gripped edge towards A
+        rel = nodes[n - 1 - m] - pT
+        s = cmul(rel.real, rel.imag, xT.real, -xT.imag, fused).real
+        s_n[m] = s if m == 0 or s > s_n[m - 1] else s_n[m - 1]
+        h = cmul(rel.real, rel.imag, zT.real, -zT.imag, fused).real - half_t
+        h_n[m] = min(max(h, 0.0), cap)
+    g = np.empty(s_rim.shape[0])
+    for j in range(s_rim.shape[0]):
+        g[j] = interp(s_rim[j], s_n, h_n, cap, cap)
+    return rim_weight * (pairwise_sum(g) / s_rim.shape[0]) + standoff
+
+
+@njit(cache=True)
+def _chain(q: np.ndarray, ell: np.ndarray, thick: float, e: np.ndarray, nodes: np.ndarray,
+           centres: np.ndarray) -> None:
+    """``Strip.planar_kinematics`` of one strip (positions q) into e, nodes and centres."""
+    N = ell.shape[0]
+    d = np.empty(N, dtype=np.complex128)
+    phi = 0.0
+    for j in range(N):
+        phi = q[2] if j == 0 else phi + q[2 + j]
+        e[j] = complex(np.cos(phi), np.sin(phi))
+        d[j] = complex(ell[j] * e[j].real, ell[j] * e[j].imag)
+    base = complex(q[0], q[1] + 0.5 * thick)
+    nodes[0] = base
+    acc = d[0]
+    for j in range(N):
+        if j > 0:
+            acc = acc + d[j]
+        nodes[j + 1] = acc + base
+        centres[j] = nodes[j + 1] - complex(0.5 * d[j].real, 0.5 * d[j].imag)
+
+
+@njit(cache=True)
+def _suction_row(e: np.ndarray, nodes: np.ndarray, s: np.ndarray, z: np.ndarray,
+                 axes: tuple[complex, complex, complex], tables: tuple, geo: np.ndarray,
+                 law: np.ndarray, rules: tuple[bool, bool, int], out: np.ndarray) -> None:
+    """Laws 2-5 on one strip's links inside the footprint (``AirField._suction``) into out."""
+    xT, zT, pT = axes
+    ell, _, s_tab, G_tab, s_rim = tables
+    thick, Rf, standoff = geo[0], geo[1], geo[2]
+    porous, fused, _ = rules
+    half_t = 0.5 * thick
+    N = s.shape[0]
+    F = np.zeros(N)
+    g_e = _mean_exit_gap(nodes, xT, zT, pT, s_rim, half_t, geo[5], geo[6], standoff, fused)
+    for j in range(N):
+        if abs(s[j]) < Rf and z[j] > -thick:
+            G = interp(s[j], s_tab, G_tab, G_tab[0], G_tab[G_tab.shape[0] - 1])
+            g = max(z[j] - half_t, 0.0) + standoff
+            w = abs(e[j].real * xT.real + e[j].imag * xT.imag) * ell[j] * G
+            g = max(g, g_e)
+            F[j] = w * (law[0] / (g * g)) * (1.0 - law[1] / g)
+    if porous:
+        F0 = max(pairwise_sum(F), 0.0)
+        lam = 2.0 / (1.0 + math.sqrt(1.0 + 4.0 * geo[7] * F0 / law[4]))
+        for j in range(N):
+            F[j] = F[j] * lam
+    for j in range(N):
+        out[j] = cmul(-F[j], 0.0, zT.real, zT.imag, fused)
+
+
+@njit(cache=True)
+def _jet_row(e: np.ndarray, s: np.ndarray, z: np.ndarray, axes: tuple[complex, complex, complex],
+             xi_k: np.ndarray, tables: tuple, geo: np.ndarray, law: np.ndarray,
+             turbulence: complex, rules: tuple[bool, bool, int], out: np.ndarray) -> None:
+    """Laws 6 and 8 on one strip's links outside the footprint (``AirField._jet``) into out."""
+    xT, zT, _ = axes
+    half_ell = tables[1]
+    Rf, exit_gap, spread = geo[1], geo[3], geo[4]
+    _, fused, cabs_mode = rules
+    N = s.shape[0]
+    mean = np.empty(N, dtype=np.complex128)
+    drag_C = np.empty(N)
+    Cx = cmul(law[3], 0.0, xT.real, xT.imag, fused)
+    for j in range(N):
+        abs_s = abs(s[j])
+        dd = abs_s - Rf
+        half = half_ell[j] * abs(cmul(e[j].real, e[j].imag, zT.real, -zT.imag, fused).real)
+        spread_d = spread * dd
+        top = exit_gap + spread_d
+        overlap = max(min(z[j] + half, top) + min(half - z[j], spread_d), 0.0)
+        drag_C[j] = overlap / ((top + spread_d) * abs_s) if dd >= 0.0 else 0.0
+        sg = 1.0 if s[j] > 0.0 else (-1.0 if s[j] < 0.0 else 0.0 * s[j])
+        mean[j] = cmul(drag_C[j] * sg, 0.0, Cx.real, Cx.imag, fused)
+    bound = geo[8] * law[2]
+    clips = np.ones(2)  # the rim at +x_T, the one at -x_T: each jet clipped on its own
+    side = np.empty(N, dtype=np.complex128)
+    for m, sign in enumerate((1.0, -1.0)):
+        for j in range(N):
+            side[j] = mean[j] if s[j] * sign > 0.0 else 0.0
+        tot = pairwise_sum_complex(side)
+        total = cabs(tot.real, tot.imag, cabs_mode)
+        if total > bound:
+            clips[m] = bound / max(total, 1e-300)
+    for j in range(N):
+        clip = clips[0] if s[j] > 0.0 else (clips[1] if s[j] < 0.0 else 1.0)
+        v = cmul(drag_C[j], 0.0, turbulence.real, turbulence.imag, fused)
+        v = cmul(v.real, v.imag, xi_k[j], 0.0, fused)
+        v = cmul(v.real, v.imag, e[j].real, e[j].imag, fused)
+        jet = mean[j] + v
+        out[j] = cmul(clip, 0.0, jet.real, jet.imag, fused)
+
+
+@njit(cache=True)
+def _generalized_row(f: np.ndarray, nodes: np.ndarray, centres: np.ndarray, fused: bool,
+                     gen: np.ndarray) -> None:
+    """J^T F of one chain into gen: the root's (x_S, z_S) take the sum of the forces, joint j
+    the moment about node j of the forces on links j ... N-1 (``AirField.step_reference``)."""
+    N = f.shape[0]
+    F_acc = f[N - 1]
+    M_acc = cmul(centres[N - 1].real, -centres[N - 1].imag, F_acc.real, F_acc.imag,
+                  fused).imag
+    for j in range(N - 1, -1, -1):
+        if j < N - 1:
+            F_acc = F_acc + f[j]
+            M_acc = M_acc + cmul(centres[j].real, -centres[j].imag, f[j].real, f[j].imag,
+                                  fused).imag
+        gen[2 + j] = M_acc - cmul(nodes[j].real, -nodes[j].imag, F_acc.real, F_acc.imag,
+                                   fused).imag
+    gen[0] = F_acc.real
+    gen[1] = F_acc.imag
+
+
+@njit(cache=True)
+def _reaction_row(suction: np.ndarray, centres: np.ndarray, p_SG: complex,
+                  fused: bool) -> tuple[complex, float]:
+    """(the suction's reaction force on the gripper, its moment about y_S at the gripper's
+    origin), from one strip's suction."""
+    tot = pairwise_sum_complex(suction)
+    m = np.empty(suction.shape[0])
+    for j in range(suction.shape[0]):
+        r = centres[j] - p_SG
+        m[j] = cmul(suction[j].real, suction[j].imag, r.real, -r.imag, fused).imag
+    return complex(-tot.real, -tot.imag), pairwise_sum(m)
+
+
+@njit(cache=True)
+def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tables: tuple,
+             geo: np.ndarray, law: np.ndarray, turbulence: complex,
+             rules: tuple[bool, bool, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """One step's air forces of K strips (``AirField.step_reference``'s, bit for bit).
+
+    Args:
+        Q: the strips' positions (K, nq) (planar joint x, z, theta, then the joint angles).
+        frames: (x_T, z_T, p_STc, p_SG), each (K,) complex: each gripper's classic TCP axes
+            and origin, and its body's origin, in S's x-z plane.
+        y_SG: each gripper body origin's y_S (K,).
+        xi: this step's vibration draws (K, N).
+        tables: (link lengths, their halves, the face weight table's s and G, law 4's rim
+            positions), 1-D arrays.
+        geo: [thickness, R, g_s, h_e, spread, uncovered gap, rim weight, permeance, jet scale].
+        law: [A, g*, jet bound, drag factor C, supply flow Q (m^3/s)] at this moment.
+        turbulence: C x i x turbulence intensity (the reference's Python complex).
+        rules: (porous: law 5 applies, ``NUMPY_FUSES_CMUL``, ``NUMPY_CABS_MODE``).
+
+    Returns:
+        (the total link forces f (K, N) complex, the generalized forces (K, nq), the reaction
+        rows [tau; f] in S (K, 6), whether any gripper has a reaction).
+    """
+    x_T, z_T, p_STc, p_SG = frames
+    K, nq = Q.shape
+    N = nq - 2
+    thick, Rf = geo[0], geo[1]
+    fused = rules[1]
+    f = np.zeros((K, N), dtype=np.complex128)
+    gen = np.empty((K, nq))
+    w_S = np.zeros((K, 6))
+    e = np.empty(N, dtype=np.complex128)
+    nodes = np.empty(N + 1, dtype=np.complex128)
+    centres = np.empty(N, dtype=np.complex128)
+    suction = np.zeros(N, dtype=np.complex128)
+    jet = np.zeros(N, dtype=np.complex128)
+    s = np.empty(N)
+    z = np.empty(N)
+    any_reaction = False
+    for k in range(K):
+        _chain(Q[k], tables[0], thick, e, nodes, centres)
+        axes = (x_T[k], z_T[k], p_STc[k])
+        any_inside = False
+        for j in range(N):
+            rel = centres[j] - p_STc[k]
+            s[j] = cmul(rel.real, rel.imag, x_T[k].real, -x_T[k].imag, fused).real
+            z[j] = cmul(rel.real, rel.imag, z_T[k].real, -z_T[k].imag, fused).real
+            any_inside = any_inside or (abs(s[j]) < Rf and z[j] > -thick)
+        suction[:] = 0.0
+        if any_inside:
+            _suction_row(e, nodes, s, z, axes, tables, geo, law, rules, suction)
+        jet[:] = 0.0
+        if geo[8] > 0.0:
+            _jet_row(e, s, z, axes, xi[k], tables, geo, law, turbulence, rules, jet)
+        for j in range(N):
+            f[k, j] = suction[j] + jet[j]
+        _generalized_row(f[k], nodes, centres, fused, gen[k])
+        F_G, m_y = _reaction_row(suction, centres, p_SG[k], fused)
+        any_reaction = any_reaction or F_G.real != 0.0 or F_G.imag != 0.0
+        ry = -y_SG[k]
+        w_S[k, 0] = ry * F_G.imag
+        w_S[k, 1] = m_y
+        w_S[k, 2] = -ry * F_G.real
+        w_S[k, 3] = F_G.real
+        w_S[k, 5] = F_G.imag
+    return f, gen, w_S, any_reaction

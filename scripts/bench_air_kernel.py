@@ -1,0 +1,84 @@
+"""The compiled air step (``cell.air_kernel``, numba) against the numpy reference it reproduces
+bit for bit (``AirField.step_reference``), measured side by side in this run.
+
+    python scripts/bench_air_kernel.py [--quick] [--repeats 3] [--material 4] [--method D]
+                                       [--pressure 95] [--copies 5]
+
+Each measurement is a fresh process with ``DEXLIFT_AIR_KERNEL`` set to ``compiled`` or
+``numpy`` (the two alternate, ``--repeats`` times), timing, after the imports, one study trial
+(``planar_trial``: the study scenario, 20 links, seed 1) and one batch of ``--copies`` of them
+in one plant (``planar_trials``, seeds 1..copies); the compiled runs include loading the
+kernel from numba's cache (compiled once per machine: the first run compiles it, a few
+seconds, and is not counted). Prints the medians, their ratios, and whether the two kernels
+gave the same verdicts. ``--quick``: one repeat, a batch of 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+CHILD = """
+import json, sys, time
+from dexlift.cell.scenario import load_scenario
+from dexlift.cell.study_trials import planar_trial, planar_trials
+material, method = int(sys.argv[1]), sys.argv[2]
+pressure, copies = float(sys.argv[3]), int(sys.argv[4])
+sc = load_scenario(name="study")
+t0 = time.perf_counter()
+one = planar_trial(sc, material, method, pressure, 1)
+t1 = time.perf_counter()
+batch = planar_trials(sc, material, method, pressure, list(range(1, copies + 1)))
+t2 = time.perf_counter()
+print(json.dumps({"single_s": t1 - t0, "batch_s": t2 - t1, "verdicts": [one, *batch]}))
+"""
+
+
+def measure(kernel: str, args: argparse.Namespace, copies: int) -> dict:
+    env = {**os.environ, "DEXLIFT_AIR_KERNEL": kernel}
+    out = subprocess.run([sys.executable, "-c", CHILD, str(args.material), args.method,
+                          str(args.pressure), str(copies)], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--material", type=int, default=4)
+    ap.add_argument("--method", default="D")
+    ap.add_argument("--pressure", type=float, default=95.0)
+    ap.add_argument("--copies", type=int, default=5)
+    args = ap.parse_args()
+    repeats, copies = (1, 2) if args.quick else (max(1, args.repeats), max(1, args.copies))
+    from dexlift.cell.air_kernel import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL
+
+    print(f"material {args.material}, method {args.method}, {args.pressure:g} kPa; numpy's "
+          f"complex product fused: {NUMPY_FUSES_CMUL}, |z| rule {NUMPY_CABS_MODE}", flush=True)
+    measure("compiled", args, 1)  # compiles the kernel into numba's cache if it is not there
+    runs: dict[str, list[dict]] = {"compiled": [], "numpy": []}
+    for r in range(repeats):
+        for kernel in (("compiled", "numpy") if r % 2 == 0 else ("numpy", "compiled")):
+            runs[kernel].append(m := measure(kernel, args, copies))
+            print(f"  {kernel:8s} one trial {m['single_s']:6.2f} s, {copies} in one plant "
+                  f"{m['batch_s']:6.2f} s", flush=True)
+    med = {k: {p: statistics.median(m[p] for m in v) for p in ("single_s", "batch_s")}
+           for k, v in runs.items()}
+    same = all(a["verdicts"] == b["verdicts"] for a, b in zip(runs["compiled"], runs["numpy"],
+                                                               strict=True))
+    one = med["numpy"]["single_s"], med["compiled"]["single_s"]
+    print(f"one trial: numpy {one[0]:.2f} s, compiled {one[1]:.2f} s: {one[0] / one[1]:.2f} x")
+    print(f"{copies} trials in one plant: numpy {med['numpy']['batch_s']:.2f} s, compiled "
+          f"{med['compiled']['batch_s']:.2f} s: "
+          f"{med['numpy']['batch_s'] / med['compiled']['batch_s']:.2f} x")
+    print(f"same verdicts: {same}")
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,145 @@
+"""The compiled air step (``cell.air_kernel``) against its oracle, the numpy reference
+(``AirField.step_reference``): the same forces bit for bit, on random states and over a
+whole simulated lift."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from dexlift.cell.air_field import MAX_LINKS, AirField
+from dexlift.cell.air_laws import jet_force_bound_N
+from dexlift.cell.lift_sim import LiftOptions, simulate_lift
+from dexlift.cell.pneumatic import air_kernel_choice
+from dexlift.cell.scenario import Scenario, load_scenario
+from dexlift.cell.strip import Strip
+from dexlift.cell.study_trials import nominal_path, placement_noise
+
+C = Scenario().air()
+
+
+class _Chain:
+    """A strip's handles as the air field reads them (N links, thickness, width), with the
+    strip's own planar kinematics."""
+
+    planar_kinematics = Strip.planar_kinematics
+
+    def __init__(self, n: int, thickness: float = 0.4e-3) -> None:
+        self.num_links, self.thickness_m, self.width_m = n, thickness, 0.05
+        self.lengths_m = np.full(n, 0.2 / n)
+
+
+def _random_state(rng: np.random.Generator, K: int, N: int) -> tuple[np.ndarray, ...]:
+    """K strips near K grippers, at random: each strip's root along its gripper's x_T, its
+    joints bent a little (a few more, peeling), its gripped edge (last node) within about
+    +-10 mm of the face centre along x_T and +-0.6 mm across; the grippers' axes at random
+    angles, z_T = +-i x_T."""
+    theta = rng.uniform(-np.pi, np.pi, K)
+    x_T = np.exp(1j * theta)
+    z_T = x_T * (1j if rng.random() < 0.5 else -1j)
+    Q = np.zeros((K, N + 2))
+    Q[:, :2] = rng.normal(0.0, 0.1, (K, 2))
+    Q[:, 2] = theta + rng.normal(0.0, 0.05, K)
+    Q[:, 3:] = rng.normal(0.0, 0.02, (K, N - 1)) + rng.normal(0.0, 0.3, (K, N - 1)) * (
+        rng.random((K, N - 1)) < 0.1)
+    _, nodes, _ = _Chain(N).planar_kinematics(Q)
+    p_STc = nodes[:, -1] + rng.normal(0.0, 0.01, K) * x_T + rng.normal(0.0, 0.6e-3, K) * z_T
+    p_SG = p_STc + 0.03 * z_T
+    y_SG = rng.normal(0.0, 0.01, K)
+    return Q, x_T, z_T, p_STc, p_SG, y_SG
+
+
+def _field(N: int, K: int, *, porous: bool, redirect: bool, constants=C,
+           release: tuple[float, float] | None = None) -> AirField:
+    return AirField(constants=constants, strip=_Chain(N), pressure_kpa=120.0,  # type: ignore
+                    porous=porous, redirect=redirect, t_air_on_s=0.1, duration_s=5.0,
+                    seeds=list(range(K)), release=release)
+
+
+def _same(a, b) -> None:
+    assert (a is None) == (b is None)
+    if a is None:
+        return
+    np.testing.assert_array_equal(a.total, b.total)
+    np.testing.assert_array_equal(a.gen, b.gen)
+    assert (a.reaction_S is None) == (b.reaction_S is None)
+    if a.reaction_S is not None:
+        np.testing.assert_array_equal(a.reaction_S, b.reaction_S)
+
+
+@pytest.mark.parametrize("N", [5, 20, 50, MAX_LINKS])
+@pytest.mark.parametrize("porous", [False, True])
+@pytest.mark.parametrize("redirect", [False, True])
+def test_the_compiled_step_is_the_reference_bit_for_bit(N, porous, redirect):
+    """Random states of 3 strips at times in the valve's ramp, at full pressure and in a
+    release: the same link forces, generalized forces and reactions, to the last bit."""
+    rng = np.random.default_rng(N + 2 * porous + 4 * redirect)
+    field = _field(N, 3, porous=porous, redirect=redirect, release=(3.0, 4.0))
+    sucked = 0
+    for t in (0.05, 0.1 + 0.3 * C.valve_ramp_s, 1.0, 2.5, 3.7):
+        for _ in range(25):
+            state = _random_state(rng, 3, N)
+            ref = field.step_reference(*state, t)
+            _same(field.step(*state, t), ref)
+            sucked += ref is not None and ref.reaction_S is not None
+    assert sucked > 50  # the suction branch ran (not only the jet)
+
+
+def test_the_clipped_jet_and_a_fully_redirected_one_match_too():
+    """The jet's momentum bound binding (a drag coefficient x 1000, no turbulence: the jet on
+    a side sums to the bound) and no jet at all (G2 sending all of it away): the same forces."""
+    rng = np.random.default_rng(7)
+    strong = dataclasses.replace(C, drag_coefficient=1000.0 * C.drag_coefficient,
+                                 turbulence_intensity=0.0)
+    away = dataclasses.replace(C, g2_redirected_fraction=1.0)
+    bound = jet_force_bound_N(120.0, strong)
+    clipped = 0
+    for constants, redirect in ((strong, False), (away, True)):
+        field = _field(20, 3, porous=False, redirect=redirect, constants=constants)
+        for _ in range(40):
+            state = _random_state(rng, 3, 20)
+            _same(field.step(*state, 1.0), field.step_reference(*state, 1.0))
+            if constants is strong:
+                e, nodes, centres = _Chain(20).planar_kinematics(state[0])
+                out = field.link_forces(e, nodes, centres, *state[1:4], 1.0)
+                assert out is not None
+                s = ((centres - state[3][:, None]) * state[1].conjugate()[:, None]).real
+                for side in (s > 0.0, s < 0.0):
+                    side_total = np.abs(np.where(side, out[1], 0.0).sum(axis=1))
+                    clipped += int(np.isclose(side_total, bound, rtol=1e-9).sum())
+    assert clipped > 10  # the bound did bind
+
+
+def test_longer_strips_run_the_reference():
+    rng = np.random.default_rng(3)
+    field = _field(MAX_LINKS + 6, 2, porous=True, redirect=False)
+    state = _random_state(rng, 2, MAX_LINKS + 6)
+    _same(field.step(*state, 1.0), field.step_reference(*state, 1.0))
+
+
+def test_the_kernel_choice_is_checked(monkeypatch):
+    assert air_kernel_choice("numpy") == "numpy"
+    monkeypatch.setenv("DEXLIFT_AIR_KERNEL", "numpy")
+    assert air_kernel_choice() == "numpy"
+    monkeypatch.delenv("DEXLIFT_AIR_KERNEL")
+    assert air_kernel_choice() == "compiled"
+    with pytest.raises(ValueError, match="DEXLIFT_AIR_KERNEL must be one of compiled, numpy"):
+        air_kernel_choice("fortran")
+
+
+def test_a_whole_lift_is_the_same_with_either_kernel(monkeypatch):
+    """A planar study lift (10 links, material 3, method A, 150 kPa: suction, the rim jet and
+    the stiction's ties all act) gives the same samples, bit for bit."""
+    sc = load_scenario(name="study").with_simulation(num_links=10)
+    dx = placement_noise(sc, 2)[0]
+    samples = []
+    for kernel in ("numpy", "compiled"):
+        monkeypatch.setenv("DEXLIFT_AIR_KERNEL", kernel)
+        r = simulate_lift(material=sc.material_of(3), method="A", pressure_kpa=150.0, seed=2,
+                          scenario=sc, path=nominal_path(sc, 3, "A", dx),
+                          options=LiftOptions(stop_when_dropped=True, visuals=False))
+        samples.append(r.samples)
+    assert len(samples[0]) > 100
+    assert samples[0].equals(samples[1])
