@@ -5,12 +5,13 @@ bit for bit (``AirField.step_reference``), measured side by side in this run.
                                        [--pressure 95] [--copies 5]
 
 Each measurement is a fresh process with ``DEXLIFT_AIR_KERNEL`` set to ``compiled`` or
-``numpy`` (the two alternate, ``--repeats`` times), timing, after the imports, one study trial
-(``planar_trial``: the study scenario, 20 links, seed 1) and one batch of ``--copies`` of them
-in one plant (``planar_trials``, seeds 1..copies); the compiled runs include loading the
-kernel from numba's cache (compiled once per machine: the first run compiles it, a few
-seconds, and is not counted). Prints the medians, their ratios, and whether the two kernels
-gave the same verdicts. ``--quick``: one repeat, a batch of 2.
+``numpy`` (the two alternate, ``--repeats`` times), timing, after the imports and one trial
+that warms the process up (seed 0; a process's first lift costs several seconds more, as the
+study's workers pay once), one study trial (``planar_trial``: the study scenario, 20 links,
+seed 1) and one batch of ``--copies`` of them in one plant (``planar_trials``, seeds
+1..copies). The kernel is compiled once per machine into numba's cache (the first, uncounted
+run here; about 15 s). Prints the medians (wall and CPU time), their ratios, and whether the two
+kernels gave the same verdicts. ``--quick``: one repeat, a batch of 2.
 """
 
 from __future__ import annotations
@@ -29,12 +30,14 @@ from dexlift.cell.study_trials import planar_trial, planar_trials
 material, method = int(sys.argv[1]), sys.argv[2]
 pressure, copies = float(sys.argv[3]), int(sys.argv[4])
 sc = load_scenario(name="study")
-t0 = time.perf_counter()
+planar_trial(sc, material, method, pressure, 0)  # the process's warm-up, not counted
+t0, c0 = time.perf_counter(), time.process_time()
 one = planar_trial(sc, material, method, pressure, 1)
-t1 = time.perf_counter()
+t1, c1 = time.perf_counter(), time.process_time()
 batch = planar_trials(sc, material, method, pressure, list(range(1, copies + 1)))
-t2 = time.perf_counter()
-print(json.dumps({"single_s": t1 - t0, "batch_s": t2 - t1, "verdicts": [one, *batch]}))
+t2, c2 = time.perf_counter(), time.process_time()
+print(json.dumps({"single_s": t1 - t0, "batch_s": t2 - t1, "single_cpu_s": c1 - c0,
+                  "batch_cpu_s": c2 - c1, "verdicts": [one, *batch]}))
 """
 
 
@@ -65,17 +68,18 @@ def main() -> int:
     for r in range(repeats):
         for kernel in (("compiled", "numpy") if r % 2 == 0 else ("numpy", "compiled")):
             runs[kernel].append(m := measure(kernel, args, copies))
-            print(f"  {kernel:8s} one trial {m['single_s']:6.2f} s, {copies} in one plant "
-                  f"{m['batch_s']:6.2f} s", flush=True)
-    med = {k: {p: statistics.median(m[p] for m in v) for p in ("single_s", "batch_s")}
-           for k, v in runs.items()}
+            print(f"  {kernel:8s} one trial {m['single_s']:6.2f} s ({m['single_cpu_s']:.2f} s "
+                  f"CPU), {copies} in one plant {m['batch_s']:6.2f} s "
+                  f"({m['batch_cpu_s']:.2f} s CPU)", flush=True)
+    parts = ("single_s", "batch_s", "single_cpu_s", "batch_cpu_s")
+    med = {k: {p: statistics.median(m[p] for m in v) for p in parts} for k, v in runs.items()}
     same = all(a["verdicts"] == b["verdicts"] for a, b in zip(runs["compiled"], runs["numpy"],
                                                                strict=True))
-    one = med["numpy"]["single_s"], med["compiled"]["single_s"]
-    print(f"one trial: numpy {one[0]:.2f} s, compiled {one[1]:.2f} s: {one[0] / one[1]:.2f} x")
-    print(f"{copies} trials in one plant: numpy {med['numpy']['batch_s']:.2f} s, compiled "
-          f"{med['compiled']['batch_s']:.2f} s: "
-          f"{med['numpy']['batch_s'] / med['compiled']['batch_s']:.2f} x")
+    for label, part in (("one trial", "single"), (f"{copies} trials in one plant", "batch")):
+        w = med["numpy"][f"{part}_s"], med["compiled"][f"{part}_s"]
+        c = med["numpy"][f"{part}_cpu_s"], med["compiled"][f"{part}_cpu_s"]
+        print(f"{label}: numpy {w[0]:.2f} s, compiled {w[1]:.2f} s: {w[0] / w[1]:.2f} x wall; "
+              f"CPU {c[0]:.2f} against {c[1]:.2f} s: {c[0] / c[1]:.2f} x")
     print(f"same verdicts: {same}")
     return 0 if same else 1
 
