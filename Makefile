@@ -57,3 +57,4 @@ lint: $(STAMP)
 
 clean:
 	rm -rf $(OUT) build *.egg-info .pytest_cache .mypy_cache .ruff_cache
+	find cell planning models -path '*/__pycache__/*.nb[ic]' -delete  # numba's cached kernels

@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from dexlift.cell.air_kernel import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL, air_step
+from dexlift.cell.air_kernel import air_step
 from dexlift.cell.air_laws import (
     PneumaticConstants,
     face_weight_table,
@@ -26,6 +26,7 @@ from dexlift.cell.air_laws import (
     rim_momentum_flux_N,
     supply_flow_m3_per_s,
 )
+from dexlift.cell.numpy_rules import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL, NUMPY_RULES_EXACT
 from dexlift.cell.strip import Strip
 
 FloatArray = NDArray[np.float64]
@@ -212,14 +213,28 @@ class AirField:
              p_STc: NDArray[np.complex128], p_SG: NDArray[np.complex128], y_SG: FloatArray,
              t: float) -> StepForces | None:
         """``step_reference``'s result, bit for bit, from the compiled kernel
-        (``cell.air_kernel.air_step``; the reference itself for more than ``MAX_LINKS`` links
-        or a porous leak at no supply flow)."""
+        (``cell.air_kernel.air_step``); the reference itself for more than ``MAX_LINKS`` links,
+        a porous leak at no supply flow, a state that is not finite (NaN and inf propagate as
+        numpy's do), or where ``cell.numpy_rules`` does not reproduce numpy
+        (``NUMPY_RULES_EXACT``).
+
+        Raises:
+            ValueError: Q is not (K, N + 2) for this field's N-link strips, or a frame array
+                not (K,), K the vibration draws' strips.
+        """
+        K, N = self._xi.shape[1], self._ell.shape[0]
+        if Q.shape != (K, N + 2) or any(np.shape(v) != (K,)
+                                        for v in (x_T, z_T, p_STc, p_SG, y_SG)):
+            raise ValueError(f"air step: expected Q of shape {(K, N + 2)} and frames of "
+                             f"shape {(K,)}, got {Q.shape} and "
+                             f"{[np.shape(v) for v in (x_T, z_T, p_STc, p_SG, y_SG)]}")
         P = self.pressure_at(t)
         if P <= 0.0:
             return None
         A, g_star, jet_bound, drag = self._laws_at(P)
         flow = self._supply_flow(P) if self._is_porous else 1.0
-        if Q.shape[1] - 2 > MAX_LINKS or flow <= 0.0:
+        if (N > MAX_LINKS or flow <= 0.0 or not NUMPY_RULES_EXACT
+                or not all(np.isfinite(v).all() for v in (Q, x_T, z_T, p_STc, p_SG, y_SG))):
             return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
         k = int(t * self._vib_rate) % self._xi.shape[0]
         law = np.array([A, g_star, jet_bound, drag, flow])

@@ -6,31 +6,38 @@ planar kinematics, laws 2-8 on every link, the chains' generalized forces J^T F 
 suction's reactions on the grippers) from the same inputs, operation for operation in the
 reference's order and with numpy's own rules for complex products, absolute values, row sums
 and interpolation (``cell.numpy_rules``), so its results are the reference's **bit for bit**
-(tested: ``tests/test_air_kernel.py``; exp(i phi) = cos phi + i sin phi, as libm's cexp gives
-it for a purely imaginary argument). The numpy reference stays the readable statement of the
-laws (``cell.air_field``) and this kernel's oracle; the pneumatic system runs this one
-(``cell.pneumatic.AIR_KERNELS``). Compiled on first use and cached on disk (numba's
-``cache=True``: about 15 s once per machine).
+(equal values, a zero's sign aside; tested: ``tests/test_air_kernel.py``), where every rule
+reproduces numpy (``cell.numpy_rules.NUMPY_RULES_EXACT``) and the state is finite:
+``AirField.step`` runs the reference otherwise. The numpy reference stays the readable
+statement of the laws (``cell.air_field``) and this kernel's oracle; the pneumatic system runs
+this one (``cell.pneumatic.AIR_KERNELS``). Compiled on first use and cached on disk (numba's
+``cache=True``: about 15 s once per machine; dropped when ``cell.numpy_rules`` changes,
+``drop_stale_cache``).
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from dexlift.cell import numpy_rules
 from dexlift.cell.numpy_rules import (
-    NUMPY_CABS_MODE,
-    NUMPY_FUSES_CMUL,
     cabs,
     cmul,
+    drop_stale_cache,
     interp,
     pairwise_sum,
     pairwise_sum_complex,
+    unit,
 )
 
-__all__ = ["NUMPY_CABS_MODE", "NUMPY_FUSES_CMUL", "air_step"]
+__all__ = ["air_step"]
+
+# this module's cached functions inline the rules: recompile them after the rules change
+drop_stale_cache(Path(__file__), [Path(numpy_rules.__file__)])
 
 
 @njit(cache=True)
@@ -62,7 +69,7 @@ def _chain(q: np.ndarray, ell: np.ndarray, thick: float, e: np.ndarray, nodes: n
     phi = 0.0
     for j in range(N):
         phi = q[2] if j == 0 else phi + q[2 + j]
-        e[j] = complex(np.cos(phi), np.sin(phi))
+        e[j] = unit(phi)
         d[j] = complex(ell[j] * e[j].real, ell[j] * e[j].imag)
     base = complex(q[0], q[1] + 0.5 * thick)
     nodes[0] = base

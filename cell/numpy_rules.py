@@ -1,6 +1,6 @@
 """numpy's arithmetic, reproduced in numba-compiled code, so that a compiled twin of a numpy
-computation gives its results bit for bit (``cell.air_kernel``; tested against numpy itself in
-``tests/test_air_kernel.py``).
+computation gives its results bit for bit (``cell.air_kernel``; each rule is probed against
+numpy at import, ``NUMPY_RULES_EXACT``, and tested in ``tests/test_numpy_rules.py``).
 
 - ``cmul``: numpy's complex product; on a CPU where its SIMD loop fuses the multiply-adds
   (x86-64 with FMA3, as here) re = fma(a_r, b_r, -(a_i b_i)), im = fma(a_r, b_i, a_i b_r),
@@ -14,14 +14,22 @@ computation gives its results bit for bit (``cell.air_kernel``; tested against n
 - ``interp``: ``np.interp`` at one point (the last knot at or left of x; a knot hit exactly
   returns its value; slope (x - x_j) + f_j, retried from the right if NaN).
 
+- ``unit``: exp(i phi) as numpy's complex exp gives it for a purely imaginary argument (cos phi
+  + i sin phi, libm's).
+
 No fast-math anywhere: LLVM contracts nothing numpy does not. Compiled on first use and cached
-beside the module (numba's ``cache=True``).
+beside the module (numba's ``cache=True``). The rules are numpy's on the CPUs and builds probed
+so far (x86-64 with FMA3, numpy 2.x); on another, a rule that does not reproduce numpy is named
+in ``NUMPY_RULES_MISSED`` and ``cell.air_field.AirField.step`` then runs the numpy reference.
+Equal means equal values: a zero's sign may differ (numpy's row sums start from +0.0 where a
+row is all -0.0), which no later operation here can see but ``np.signbit`` can.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import cast
 
 import numpy as np
@@ -75,6 +83,12 @@ def cabs(re: float, im: float, mode: int) -> float:
 
 
 @njit(cache=True)
+def unit(phi: float) -> complex:
+    """exp(i phi) (numpy's, for a purely imaginary argument: cos phi + i sin phi)."""
+    return complex(np.cos(phi), np.sin(phi))
+
+
+@njit(cache=True)
 def _cmul_row(a: np.ndarray, b: np.ndarray, fused: bool) -> np.ndarray:
     out = np.empty(a.shape[0], dtype=np.complex128)
     for i in range(a.shape[0]):
@@ -88,23 +102,6 @@ def _cabs_row(z: np.ndarray, mode: int) -> np.ndarray:
     for i in range(z.shape[0]):
         out[i] = cabs(z[i].real, z[i].imag, mode)
     return out
-
-
-def _numpy_complex_rules() -> tuple[bool, int]:
-    """(whether numpy's complex product is fused here, the ``cabs`` mode of its complex
-    absolute value), probed on random numbers: the first rule that reproduces numpy on all
-    of them (mode 0 if none does: then the kernel is numpy's only to rounding)."""
-    rng = np.random.default_rng(0)
-    a = rng.standard_normal(256) + 1j * rng.standard_normal(256)
-    b = rng.standard_normal(256) + 1j * rng.standard_normal(256)
-    fused = bool(np.array_equal(_cmul_row(a, b, True), a * b))
-    mode = next((m for m in (2, 1, 0) if np.array_equal(_cabs_row(a, m), np.abs(a))), 0)
-    return fused, mode
-
-
-NUMPY_FUSES_CMUL, NUMPY_CABS_MODE = _numpy_complex_rules()
-"""numpy's complex product fuses its multiply-adds here, and the rule of its complex absolute
-value (``cabs``): compiled twins follow both."""
 
 
 @njit(cache=True)
@@ -213,3 +210,103 @@ def interp(x: float, xp: np.ndarray, fp: np.ndarray, left: float, right: float) 
         if math.isnan(r) and fp[j] == fp[j + 1]:
             r = fp[j]
     return r
+
+
+@njit(cache=True)
+def _unit_row(phi: np.ndarray) -> np.ndarray:
+    out = np.empty(phi.shape[0], dtype=np.complex128)
+    for i in range(phi.shape[0]):
+        out[i] = unit(phi[i])
+    return out
+
+
+@njit(cache=True)
+def _interp_row(x: np.ndarray, xp: np.ndarray, fp: np.ndarray, left: float,
+                right: float) -> np.ndarray:
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        out[i] = interp(x[i], xp, fp, left, right)
+    return out
+
+
+@njit(cache=True)
+def _prefix_sums(a: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """pairwise_sum(a[:n]) for n = 0..len(a), pairwise_sum_complex(z[:n]) for n = 0..len(z)."""
+    real = np.empty(a.shape[0] + 1)
+    for n in range(a.shape[0] + 1):
+        real[n] = pairwise_sum(a[:n])
+    cplx = np.empty(z.shape[0] + 1, dtype=np.complex128)
+    for n in range(z.shape[0] + 1):
+        cplx[n] = pairwise_sum_complex(z[:n])
+    return real, cplx
+
+
+def _equal(a: np.ndarray, b: np.ndarray) -> bool:
+    """The same values, NaN where NaN (a zero's sign aside)."""
+    return bool(np.array_equal(a, b, equal_nan=True))
+
+
+def probe_numpy_rules(seed: int = 0) -> tuple[bool, int, tuple[str, ...]]:
+    """(whether numpy's complex product is fused here, the ``cabs`` mode of its complex
+    absolute value, the names of the rules that do not reproduce numpy), from random numbers
+    (``seed``) and the edge cases the kernel meets: knots hit exactly, flat runs, points out of
+    range and NaN for ``interp``; every row length the kernel sums (0-128 real, 0-64 complex),
+    as 1-D sums and as the reference's row sums of a (K, n) array."""
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal(256) + 1j * rng.standard_normal(256)
+    b = rng.standard_normal(256) + 1j * rng.standard_normal(256)
+    missed: list[str] = []
+    fused = _equal(_cmul_row(a, b, True), a * b)
+    if not fused and not _equal(_cmul_row(a, b, False), a * b):
+        missed.append("cmul")
+    mode = next((m for m in (2, 1, 0) if _equal(_cabs_row(a, m), np.abs(a))), -1)
+    if mode < 0:
+        missed.append("cabs")
+        mode = 0
+    phi = np.concatenate([rng.uniform(-40.0, 40.0, 512), [0.0, np.pi, -np.pi / 2, 1e-300]])
+    if not _equal(_unit_row(phi), np.exp(1j * phi)):
+        missed.append("unit")
+    xp = np.sort(np.concatenate([rng.uniform(-1.0, 1.0, 20), [0.25, 0.25, 0.5]]))
+    fp = np.asarray(rng.standard_normal(xp.shape[0]))
+    fp[5:9] = fp[5]  # a flat run
+    x = np.concatenate([rng.uniform(-1.5, 1.5, 400), xp, [np.nan, -np.inf, np.inf]])
+    if not _equal(_interp_row(x, xp, fp, -7.0, 7.0), np.interp(x, xp, fp, -7.0, 7.0)):
+        missed.append("interp")
+    r = rng.standard_normal(128) * 10.0 ** rng.integers(-8, 8, 128)
+    real, cplx = _prefix_sums(r, a[:64])
+    sums_1d = [np.add.reduce(r[:n]) for n in range(129)]
+    rows = [np.tile(r[:n], (3, 1)).sum(axis=1)[1] for n in range(129)]
+    sums_c = [np.add.reduce(a[:n]) for n in range(65)]
+    rows_c = [np.tile(a[:n], (3, 1)).sum(axis=1)[1] for n in range(65)]
+    if not (_equal(real, np.array(sums_1d)) and _equal(real, np.array(rows))):
+        missed.append("pairwise_sum")
+    if not (_equal(cplx, np.array(sums_c)) and _equal(cplx, np.array(rows_c))):
+        missed.append("pairwise_sum_complex")
+    return fused, mode, tuple(missed)
+
+
+NUMPY_FUSES_CMUL, NUMPY_CABS_MODE, NUMPY_RULES_MISSED = probe_numpy_rules()
+"""numpy's complex product fuses its multiply-adds here; the rule of its complex absolute
+value (``cabs``); the rules that do not reproduce numpy here (none on the machines probed)."""
+NUMPY_RULES_EXACT = not NUMPY_RULES_MISSED
+"""Every rule reproduces numpy here: the compiled kernel is numpy's bit for bit."""
+
+
+def drop_stale_cache(module_file: Path, dependencies: Sequence[Path]) -> int:
+    """Deletes numba's on-disk cache of ``module_file``'s functions (its ``__pycache__``'s
+    ``<stem>.*.nbi`` / ``.nbc``) where any dependency's source is newer than it, and returns
+    how many files went. numba keys a cached function on its own file's stamp only, so a
+    kernel that inlines another module's functions (``cell.air_kernel`` inlines these rules)
+    would keep running their old code after an edit. A cache elsewhere (numba's user-wide one,
+    for a read-only install) is left alone: reinstalling rewrites the module file too."""
+    cache = module_file.parent / "__pycache__"
+    newest = max((d.stat().st_mtime for d in dependencies), default=-math.inf)
+    gone = 0
+    for f in (*cache.glob(f"{module_file.stem}.*.nbi"), *cache.glob(f"{module_file.stem}.*.nbc")):
+        try:
+            if f.stat().st_mtime < newest:
+                f.unlink()
+                gone += 1
+        except FileNotFoundError:  # another process dropped it first
+            pass
+    return gone

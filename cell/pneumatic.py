@@ -13,7 +13,6 @@ the strip at every step.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from typing import NamedTuple, cast
 
@@ -29,29 +28,10 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValuePro
 
 from dexlift.cell.air_field import AirField
 from dexlift.cell.air_laws import PneumaticConstants, calibrated_constants
+from dexlift.cell.scenario_settings import air_kernel_choice
 from dexlift.cell.strip import Strip
 
 FloatArray = NDArray[np.float64]
-
-AIR_KERNELS = ("compiled", "numpy")
-"""How ``PneumaticGripper`` computes a step's air forces: ``compiled`` (``cell.air_kernel``,
-numba; the default) or ``numpy`` (``AirField.step_reference``, the laws' reference form). The
-same forces bit for bit (``tests/test_air_kernel.py``); ``numpy`` is for checking and for
-measuring the kernel (``scripts/bench_air_kernel.py``)."""
-
-
-def air_kernel_choice(kernel: str | None = None) -> str:
-    """``kernel``, or if None the environment's ``DEXLIFT_AIR_KERNEL``, else ``compiled``.
-
-    Raises:
-        ValueError: not one of ``AIR_KERNELS``.
-    """
-    choice = kernel if kernel is not None else os.environ.get("DEXLIFT_AIR_KERNEL", "compiled")
-    if choice not in AIR_KERNELS:
-        raise ValueError(f"DEXLIFT_AIR_KERNEL must be one of {', '.join(AIR_KERNELS)}, "
-                         f"got {choice!r}")
-    return choice
-
 
 class PneumaticGripper(LeafSystem):
     """Air forces of K grippers on K strips (and the suction's reaction on each gripper).

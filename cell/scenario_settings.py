@@ -6,9 +6,11 @@ against (``cell.scenario.validate``, ``cell.cli.common.RANGES``).
 """
 
 import dataclasses as dc
+import os
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from dexlift.planning.errors import InputError
 from dexlift.planning.geometry import RATED_SUPPLY_PRESSURE_KPA
 
 
@@ -153,3 +155,23 @@ def default_plant_config() -> MultibodyPlantConfig:
                                 use_sampled_output_ports=True)
 
 
+AIR_KERNELS = ("compiled", "numpy")
+"""How ``cell.pneumatic.PneumaticGripper`` computes a step's air forces: ``compiled``
+(``cell.air_kernel``, numba; the default) or ``numpy`` (``AirField.step_reference``, the laws'
+reference form). The same forces bit for bit (``tests/test_air_kernel.py``); ``numpy`` is for
+checking and for measuring the kernel (``scripts/bench_air_kernel.py``)."""
+
+
+def air_kernel_choice(kernel: str | None = None) -> str:
+    """``kernel``, or if None the environment's ``DEXLIFT_AIR_KERNEL``, else ``compiled``
+    (the command line checks the variable before it runs anything).
+
+    Raises:
+        InputError: not one of ``AIR_KERNELS`` (naming the argument or the variable).
+    """
+    choice = kernel if kernel is not None else os.environ.get("DEXLIFT_AIR_KERNEL", "compiled")
+    if choice not in AIR_KERNELS:
+        raise InputError("kernel" if kernel is not None else "DEXLIFT_AIR_KERNEL",
+                         f"one of {', '.join(AIR_KERNELS)}", choice,
+                         detail=None if kernel is not None else "an environment variable")
+    return choice

@@ -16,12 +16,22 @@ class InputError(ValueError):
         self.field = field
         self.accepted = accepted
         self.got = got
+        self.detail = detail
         message = f"{field}: expected {accepted}"
         if got is not None:
             message += f", got {got!r}"
         if detail:
             message += f" ({detail})"
         super().__init__(" ".join(message.split()))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled by its fields, so that one raised in a worker process (a study's search)
+        reaches the parent as itself."""
+        return (_input_error, (self.field, self.accepted, self.got, self.detail))
+
+
+def _input_error(field: str, accepted: str, got: Any, detail: str | None) -> InputError:
+    return InputError(field, accepted, got, detail=detail)
 
 
 def finite_above(name: str, value: float, bound: float) -> float:

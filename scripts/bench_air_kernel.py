@@ -8,10 +8,12 @@ Each measurement is a fresh process with ``DEXLIFT_AIR_KERNEL`` set to ``compile
 ``numpy`` (the two alternate, ``--repeats`` times), timing, after the imports and one trial
 that warms the process up (seed 0; a process's first lift costs several seconds more, as the
 study's workers pay once), one study trial (``planar_trial``: the study scenario, 20 links,
-seed 1) and one batch of ``--copies`` of them in one plant (``planar_trials``, seeds
-1..copies). The kernel is compiled once per machine into numba's cache (the first, uncounted
-run here; about 15 s). Prints the medians (wall and CPU time), their ratios, and whether the two
-kernels gave the same verdicts. ``--quick``: one repeat, a batch of 2.
+seed 1) and one batch of ``--copies`` of them (``planar_trials``, seeds 1..copies: in one
+plant up to ``MAX_BATCH_COPIES``, 5, in plants of at most five beyond). The kernel is compiled
+once per machine into numba's cache (the first, uncounted run here; about 15 s). Prints the
+medians (wall and CPU time), their ratios, and whether the two kernels gave the same verdicts
+(a check of the timing's setting only: ``tests/test_air_kernel.py`` tests the forces).
+``--quick``: one repeat and a batch of 2, whatever ``--repeats`` and ``--copies`` say.
 """
 
 from __future__ import annotations
@@ -59,23 +61,26 @@ def main() -> int:
     ap.add_argument("--copies", type=int, default=5)
     args = ap.parse_args()
     repeats, copies = (1, 2) if args.quick else (max(1, args.repeats), max(1, args.copies))
-    from dexlift.cell.air_kernel import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL
+    from dexlift.cell.numpy_rules import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL, NUMPY_RULES_MISSED
+    from dexlift.cell.study_trials import MAX_BATCH_COPIES
 
     print(f"material {args.material}, method {args.method}, {args.pressure:g} kPa; numpy's "
-          f"complex product fused: {NUMPY_FUSES_CMUL}, |z| rule {NUMPY_CABS_MODE}", flush=True)
+          f"complex product fused: {NUMPY_FUSES_CMUL}, |z| rule {NUMPY_CABS_MODE}; rules not "
+          f"reproduced: {', '.join(NUMPY_RULES_MISSED) or 'none'}", flush=True)
+    where = "in one plant" if copies <= MAX_BATCH_COPIES else f"in plants of <= {MAX_BATCH_COPIES}"
     measure("compiled", args, 1)  # compiles the kernel into numba's cache if it is not there
     runs: dict[str, list[dict]] = {"compiled": [], "numpy": []}
     for r in range(repeats):
         for kernel in (("compiled", "numpy") if r % 2 == 0 else ("numpy", "compiled")):
             runs[kernel].append(m := measure(kernel, args, copies))
             print(f"  {kernel:8s} one trial {m['single_s']:6.2f} s ({m['single_cpu_s']:.2f} s "
-                  f"CPU), {copies} in one plant {m['batch_s']:6.2f} s "
+                  f"CPU), {copies} {where} {m['batch_s']:6.2f} s "
                   f"({m['batch_cpu_s']:.2f} s CPU)", flush=True)
     parts = ("single_s", "batch_s", "single_cpu_s", "batch_cpu_s")
     med = {k: {p: statistics.median(m[p] for m in v) for p in parts} for k, v in runs.items()}
     same = all(a["verdicts"] == b["verdicts"] for a, b in zip(runs["compiled"], runs["numpy"],
                                                                strict=True))
-    for label, part in (("one trial", "single"), (f"{copies} trials in one plant", "batch")):
+    for label, part in (("one trial", "single"), (f"{copies} trials {where}", "batch")):
         w = med["numpy"][f"{part}_s"], med["compiled"][f"{part}_s"]
         c = med["numpy"][f"{part}_cpu_s"], med["compiled"][f"{part}_cpu_s"]
         print(f"{label}: numpy {w[0]:.2f} s, compiled {w[1]:.2f} s: {w[0] / w[1]:.2f} x wall; "

@@ -1,6 +1,7 @@
 """The compiled air step (``cell.air_kernel``) against its oracle, the numpy reference
 (``AirField.step_reference``): the same forces bit for bit, on random states and over a
-whole simulated lift."""
+whole simulated lift; and the kernel runs where it should (counted), the reference where it
+should not."""
 
 from __future__ import annotations
 
@@ -9,15 +10,30 @@ import dataclasses
 import numpy as np
 import pytest
 
+from dexlift.cell import air_field
 from dexlift.cell.air_field import MAX_LINKS, AirField
 from dexlift.cell.air_laws import jet_force_bound_N
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
-from dexlift.cell.pneumatic import air_kernel_choice
 from dexlift.cell.scenario import Scenario, load_scenario
+from dexlift.cell.scenario_settings import air_kernel_choice
 from dexlift.cell.strip import Strip
 from dexlift.cell.study_trials import nominal_path, placement_noise
 
 C = Scenario().air()
+
+
+@pytest.fixture
+def kernel_calls(monkeypatch) -> list[int]:
+    """Counts the compiled kernel's calls (one entry per call)."""
+    calls: list[int] = []
+    kernel = air_field.air_step
+
+    def counted(*args):
+        calls.append(1)
+        return kernel(*args)
+
+    monkeypatch.setattr(air_field, "air_step", counted)
+    return calls
 
 
 class _Chain:
@@ -72,9 +88,10 @@ def _same(a, b) -> None:
 @pytest.mark.parametrize("N", [5, 20, 50, MAX_LINKS])
 @pytest.mark.parametrize("porous", [False, True])
 @pytest.mark.parametrize("redirect", [False, True])
-def test_the_compiled_step_is_the_reference_bit_for_bit(N, porous, redirect):
+def test_the_compiled_step_is_the_reference_bit_for_bit(N, porous, redirect, kernel_calls):
     """Random states of 3 strips at times in the valve's ramp, at full pressure and in a
-    release: the same link forces, generalized forces and reactions, to the last bit."""
+    release: the same link forces, generalized forces and reactions, to the last bit, from the
+    kernel (every step with the air on ran it)."""
     rng = np.random.default_rng(N + 2 * porous + 4 * redirect)
     field = _field(N, 3, porous=porous, redirect=redirect, release=(3.0, 4.0))
     sucked = 0
@@ -85,9 +102,10 @@ def test_the_compiled_step_is_the_reference_bit_for_bit(N, porous, redirect):
             _same(field.step(*state, t), ref)
             sucked += ref is not None and ref.reaction_S is not None
     assert sucked > 50  # the suction branch ran (not only the jet)
+    assert len(kernel_calls) == 100  # 4 of the 5 times have the air on, 25 states each
 
 
-def test_the_clipped_jet_and_a_fully_redirected_one_match_too():
+def test_the_clipped_jet_and_a_fully_redirected_one_match_too(kernel_calls):
     """The jet's momentum bound binding (a drag coefficient x 1000, no turbulence: the jet on
     a side sums to the bound) and no jet at all (G2 sending all of it away): the same forces."""
     rng = np.random.default_rng(7)
@@ -110,28 +128,69 @@ def test_the_clipped_jet_and_a_fully_redirected_one_match_too():
                     side_total = np.abs(np.where(side, out[1], 0.0).sum(axis=1))
                     clipped += int(np.isclose(side_total, bound, rtol=1e-9).sum())
     assert clipped > 10  # the bound did bind
+    assert len(kernel_calls) == 80
 
 
-def test_longer_strips_run_the_reference():
+def test_longer_strips_no_supply_flow_and_a_nan_state_run_the_reference(kernel_calls):
+    """More than MAX_LINKS links, a porous leak with no supply flow, and a state with a NaN:
+    the reference's result (NaN where it gives NaN), and the kernel not called."""
     rng = np.random.default_rng(3)
     field = _field(MAX_LINKS + 6, 2, porous=True, redirect=False)
     state = _random_state(rng, 2, MAX_LINKS + 6)
     _same(field.step(*state, 1.0), field.step_reference(*state, 1.0))
+    no_flow = _field(20, 2, porous=True, redirect=False,
+                     constants=dataclasses.replace(C, flow_scale=0.0))
+    state = _random_state(rng, 2, 20)
+    _same(no_flow.step(*state, 1.0), no_flow.step_reference(*state, 1.0))
+    field = _field(20, 2, porous=False, redirect=False)
+    Q = state[0].copy()
+    Q[1, 7] = np.nan
+    out = field.step(Q, *state[1:], 1.0)
+    assert out is not None and np.isnan(out.gen[1]).any()
+    _same(out, field.step_reference(Q, *state[1:], 1.0))
+    assert kernel_calls == []
+    field.step(*state, 1.0)
+    assert kernel_calls == [1]
 
 
-def test_the_kernel_choice_is_checked(monkeypatch):
+def test_a_state_of_the_wrong_shape_is_refused():
+    """The kernel reads its arrays unchecked, so the step checks their shapes first."""
+    field = _field(20, 2, porous=False, redirect=False)
+    Q, *frames = _random_state(np.random.default_rng(4), 2, 20)
+    with pytest.raises(ValueError, match=r"expected Q of shape \(2, 22\)"):
+        field.step(Q[:, :-1], *frames, 1.0)
+    with pytest.raises(ValueError, match="frames of shape"):
+        field.step(Q, frames[0][:1], *frames[1:], 1.0)
+
+
+def test_the_kernel_choice_is_checked(monkeypatch, tmp_path, capsys):
+    """The argument or DEXLIFT_AIR_KERNEL, one of compiled and numpy; anything else is bad
+    input naming which, and the command line refuses it before it runs (exit 2, one line)."""
+    from dexlift.cell.cli.main import main
+    from dexlift.planning.errors import InputError
+
     assert air_kernel_choice("numpy") == "numpy"
     monkeypatch.setenv("DEXLIFT_AIR_KERNEL", "numpy")
     assert air_kernel_choice() == "numpy"
     monkeypatch.delenv("DEXLIFT_AIR_KERNEL")
     assert air_kernel_choice() == "compiled"
-    with pytest.raises(ValueError, match="DEXLIFT_AIR_KERNEL must be one of compiled, numpy"):
+    with pytest.raises(InputError,
+                       match=r"^kernel: expected one of compiled, numpy, got 'fortran'$"):
         air_kernel_choice("fortran")
+    monkeypatch.setenv("DEXLIFT_AIR_KERNEL", "fortran")
+    with pytest.raises(InputError, match=r"^DEXLIFT_AIR_KERNEL: expected one of compiled, numpy"):
+        air_kernel_choice()
+    out = tmp_path / "path.csv"
+    assert main(["path", "--material", "2", "--method", "T2", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "DEXLIFT_AIR_KERNEL: expected one of compiled, numpy" in err[0]
+    assert not out.exists()
 
 
-def test_a_whole_lift_is_the_same_with_either_kernel(monkeypatch):
+def test_a_whole_lift_is_the_same_with_either_kernel(monkeypatch, kernel_calls):
     """A planar study lift (10 links, material 3, method A, 150 kPa: suction, the rim jet and
-    the stiction's ties all act) gives the same samples, bit for bit."""
+    the stiction's ties all act) gives the same samples, bit for bit, the numpy run without
+    the kernel and the compiled one with it."""
     sc = load_scenario(name="study").with_simulation(num_links=10)
     dx = placement_noise(sc, 2)[0]
     samples = []
@@ -141,5 +200,6 @@ def test_a_whole_lift_is_the_same_with_either_kernel(monkeypatch):
                           scenario=sc, path=nominal_path(sc, 3, "A", dx),
                           options=LiftOptions(stop_when_dropped=True, visuals=False))
         samples.append(r.samples)
+        assert (len(kernel_calls) > 1000) == (kernel == "compiled")
     assert len(samples[0]) > 100
     assert samples[0].equals(samples[1])

@@ -172,6 +172,20 @@ def test_planning_error_survives_a_process_pool():
     assert str(err) == "no plan" and err.report == {"worst_waypoint": 3}
 
 
+def test_input_error_survives_a_process_pool():
+    """An InputError raised in a worker (a bad setting met while a search builds its plant)
+    reaches the parent as itself, so the command prints its one line and exits 2."""
+    import pickle
+
+    from dexlift.planning.errors import InputError
+
+    err = pickle.loads(pickle.dumps(InputError("DEXLIFT_AIR_KERNEL", "one of compiled, numpy",
+                                               "fortran", detail="an environment variable")))
+    assert isinstance(err, InputError) and err.field == "DEXLIFT_AIR_KERNEL"
+    assert str(err) == ("DEXLIFT_AIR_KERNEL: expected one of compiled, numpy, got 'fortran' "
+                        "(an environment variable)")
+
+
 def test_release_follows_its_law_and_loses_the_strip():
     """The simulated static hold's release: the supply pressure is P until RELEASE_DELAY_S into
     the hold, then P exp(-t / tau) (the column supply_kpa against the law), and the strip,

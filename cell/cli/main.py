@@ -27,6 +27,7 @@ from dexlift.cell.cli.common import (
     check_outputs,
     fail,
 )
+from dexlift.cell.scenario_settings import air_kernel_choice
 from dexlift.planning.errors import InputError, NoResultError
 
 COMMANDS = (path_cmd, figures_cmd, show_cmd, plan_cmd, feasibility_cmd, simulate_cmd,
@@ -51,6 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     prog = f"dexlift {args.command}"
     try:
+        air_kernel_choice()  # DEXLIFT_AIR_KERNEL, before any worker meets it
         check_outputs(args)
         return int(args.run(args))
     except InputError as err:
