@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from dexlift.cell.air_kernel import air_step
+from dexlift.cell.air_kernel import KernelGeometry, KernelLaw, air_step
 from dexlift.cell.air_laws import (
     PneumaticConstants,
     face_weight_table,
@@ -136,9 +136,12 @@ class AirField:
         self._permeance = c.permeance_ref_m_per_sPa * c.permeance_ref_thickness_m \
             / s0.thickness_m
         # the kernel's geometry (``cell.air_kernel.air_step``'s ``geo``)
-        self._geo = np.array([s0.thickness_m, c.face_radius_m, c.grid_standoff_m, c.exit_gap_m,
-                              c.jet_spread_tan, c.uncovered_gap_m, c.rim_opening_weight,
-                              self._permeance, self._jet_scale])
+        self._geo = np.array(KernelGeometry(
+            thickness_m=s0.thickness_m, face_radius_m=c.face_radius_m,
+            grid_standoff_m=c.grid_standoff_m, exit_gap_m=c.exit_gap_m,
+            jet_spread_tan=c.jet_spread_tan, uncovered_gap_m=c.uncovered_gap_m,
+            rim_opening_weight=c.rim_opening_weight, permeance_m_per_sPa=self._permeance,
+            jet_scale=self._jet_scale))
         self._tables = (self._ell, self._half_ell, self._s_tab, self._G_tab, self._s_rim)
         self._rules = (self._is_porous, NUMPY_FUSES_CMUL, NUMPY_CABS_MODE)
         self._leak_P = float("nan")
@@ -223,8 +226,8 @@ class AirField:
                 not (K,), K the vibration draws' strips.
         """
         K, N = self._xi.shape[1], self._ell.shape[0]
-        if Q.shape != (K, N + 2) or any(np.shape(v) != (K,)
-                                        for v in (x_T, z_T, p_STc, p_SG, y_SG)):
+        if Q.shape != (K, N + 2) or x_T.shape != (K,) or z_T.shape != (K,) \
+                or p_STc.shape != (K,) or p_SG.shape != (K,) or y_SG.shape != (K,):
             raise ValueError(f"air step: expected Q of shape {(K, N + 2)} and frames of "
                              f"shape {(K,)}, got {Q.shape} and "
                              f"{[np.shape(v) for v in (x_T, z_T, p_STc, p_SG, y_SG)]}")
@@ -233,16 +236,17 @@ class AirField:
             return None
         A, g_star, jet_bound, drag = self._laws_at(P)
         flow = self._supply_flow(P) if self._is_porous else 1.0
-        if (N > MAX_LINKS or flow <= 0.0 or not NUMPY_RULES_EXACT
-                or not all(np.isfinite(v).all() for v in (Q, x_T, z_T, p_STc, p_SG, y_SG))):
+        if N > MAX_LINKS or flow <= 0.0 or not NUMPY_RULES_EXACT:
             return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
         k = int(t * self._vib_rate) % self._xi.shape[0]
-        law = np.array([A, g_star, jet_bound, drag, flow])
+        law = np.array(KernelLaw(A, g_star, jet_bound, drag, flow))
         c = np.ascontiguousarray
         frames = tuple(c(v, np.complex128) for v in (x_T, z_T, p_STc, p_SG))
-        f, gen, w_S, any_reaction = air_step(
+        f, gen, w_S, any_reaction, finite = air_step(
             c(Q, np.float64), frames, c(y_SG, np.float64), self._xi[k], self._tables,
             self._geo, law, drag * self._i_turbulence, self._rules)
+        if not finite:
+            return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
         return StepForces(f, gen, w_S if any_reaction else None)
 
     def link_forces(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],

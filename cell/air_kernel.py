@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -34,10 +35,51 @@ from dexlift.cell.numpy_rules import (
     unit,
 )
 
-__all__ = ["air_step"]
+__all__ = ["KernelGeometry", "KernelLaw", "air_step"]
 
 # this module's cached functions inline the rules: recompile them after the rules change
 drop_stale_cache(Path(__file__), [Path(numpy_rules.__file__)])
+
+
+class KernelGeometry(NamedTuple):
+    """The field's constants as ``air_step`` reads them (``cell.air_laws.PneumaticConstants``'
+    of the same names, and two derived ones), passed as ``np.array(KernelGeometry(...))``:
+    numba dispatches an array several times faster than a named tuple, and the kernel reads
+    it by the indices below."""
+
+    thickness_m: float
+    face_radius_m: float
+    grid_standoff_m: float
+    exit_gap_m: float
+    jet_spread_tan: float
+    uncovered_gap_m: float
+    rim_opening_weight: float
+    permeance_m_per_sPa: float
+    """Law 5's permeance K of this strip's thickness (m/(s Pa))."""
+    jet_scale: float
+    """The share of the rim jet's momentum that meets the strip (0 where G2 sends it all
+    away)."""
+
+
+class KernelLaw(NamedTuple):
+    """Laws 2 and 6 and the supply at this moment's pressure (``AirField._laws_at``), passed
+    as ``np.array(KernelLaw(...))``."""
+
+    A_Nm2: float
+    """Law 2's scale: F(g) = A / g^2 (1 - g* / g) (N m^2)."""
+    g_star_m: float
+    jet_bound_N: float
+    """The rim jet's momentum flux (N): no jet force on a side exceeds it x ``jet_scale``."""
+    drag_factor: float
+    """Law 6's drag per unit overlap: J0(P) x its drag per J0."""
+    supply_flow_m3_per_s: float
+    """Law 1's supply flow Q (m^3/s; 1 where no leak applies)."""
+
+
+# indices of the kernel's geo and law arrays (compile-time constants)
+(THICKNESS, FACE_RADIUS, STANDOFF, EXIT_GAP, SPREAD, UNCOVERED_GAP, RIM_WEIGHT, PERMEANCE,
+ JET_SCALE) = range(len(KernelGeometry._fields))
+A_SCALE, G_STAR, JET_BOUND, DRAG, FLOW = range(len(KernelLaw._fields))
 
 
 @njit(cache=True)
@@ -88,22 +130,24 @@ def _suction_row(e: np.ndarray, nodes: np.ndarray, s: np.ndarray, z: np.ndarray,
     """Laws 2-5 on one strip's links inside the footprint (``AirField._suction``) into out."""
     xT, zT, pT = axes
     ell, _, s_tab, G_tab, s_rim = tables
-    thick, Rf, standoff = geo[0], geo[1], geo[2]
+    thick, Rf, standoff = geo[THICKNESS], geo[FACE_RADIUS], geo[STANDOFF]
     porous, fused, _ = rules
     half_t = 0.5 * thick
     N = s.shape[0]
     F = np.zeros(N)
-    g_e = _mean_exit_gap(nodes, xT, zT, pT, s_rim, half_t, geo[5], geo[6], standoff, fused)
+    g_e = _mean_exit_gap(nodes, xT, zT, pT, s_rim, half_t, geo[UNCOVERED_GAP],
+                         geo[RIM_WEIGHT], standoff, fused)
     for j in range(N):
         if abs(s[j]) < Rf and z[j] > -thick:
             G = interp(s[j], s_tab, G_tab, G_tab[0], G_tab[G_tab.shape[0] - 1])
             g = max(z[j] - half_t, 0.0) + standoff
             w = abs(e[j].real * xT.real + e[j].imag * xT.imag) * ell[j] * G
             g = max(g, g_e)
-            F[j] = w * (law[0] / (g * g)) * (1.0 - law[1] / g)
+            F[j] = w * (law[A_SCALE] / (g * g)) * (1.0 - law[G_STAR] / g)
     if porous:
         F0 = max(pairwise_sum(F), 0.0)
-        lam = 2.0 / (1.0 + math.sqrt(1.0 + 4.0 * geo[7] * F0 / law[4]))
+        lam = 2.0 / (1.0 + math.sqrt(1.0 + 4.0 * geo[PERMEANCE] * F0
+                                      / law[FLOW]))
         for j in range(N):
             F[j] = F[j] * lam
     for j in range(N):
@@ -117,12 +161,12 @@ def _jet_row(e: np.ndarray, s: np.ndarray, z: np.ndarray, axes: tuple[complex, c
     """Laws 6 and 8 on one strip's links outside the footprint (``AirField._jet``) into out."""
     xT, zT, _ = axes
     half_ell = tables[1]
-    Rf, exit_gap, spread = geo[1], geo[3], geo[4]
+    Rf, exit_gap, spread = geo[FACE_RADIUS], geo[EXIT_GAP], geo[SPREAD]
     _, fused, cabs_mode = rules
     N = s.shape[0]
     mean = np.empty(N, dtype=np.complex128)
     drag_C = np.empty(N)
-    Cx = cmul(law[3], 0.0, xT.real, xT.imag, fused)
+    Cx = cmul(law[DRAG], 0.0, xT.real, xT.imag, fused)
     for j in range(N):
         abs_s = abs(s[j])
         dd = abs_s - Rf
@@ -133,7 +177,7 @@ def _jet_row(e: np.ndarray, s: np.ndarray, z: np.ndarray, axes: tuple[complex, c
         drag_C[j] = overlap / ((top + spread_d) * abs_s) if dd >= 0.0 else 0.0
         sg = 1.0 if s[j] > 0.0 else (-1.0 if s[j] < 0.0 else 0.0 * s[j])
         mean[j] = cmul(drag_C[j] * sg, 0.0, Cx.real, Cx.imag, fused)
-    bound = geo[8] * law[2]
+    bound = geo[JET_SCALE] * law[JET_BOUND]
     clips = np.ones(2)  # the rim at +x_T, the one at -x_T: each jet clipped on its own
     side = np.empty(N, dtype=np.complex128)
     for m, sign in enumerate((1.0, -1.0)):
@@ -186,10 +230,27 @@ def _reaction_row(suction: np.ndarray, centres: np.ndarray, p_SG: complex,
 
 
 @njit(cache=True)
+def _finite(Q: np.ndarray, frames: tuple, y_SG: np.ndarray) -> bool:
+    """Every position, frame and offset finite (no NaN, no inf)."""
+    for k in range(Q.shape[0]):
+        for i in range(Q.shape[1]):
+            if not math.isfinite(Q[k, i]):
+                return False
+        for v in frames:
+            if not (math.isfinite(v[k].real) and math.isfinite(v[k].imag)):
+                return False
+        if not math.isfinite(y_SG[k]):
+            return False
+    return True
+
+
+@njit(cache=True)
 def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tables: tuple,
              geo: np.ndarray, law: np.ndarray, turbulence: complex,
-             rules: tuple[bool, bool, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    """One step's air forces of K strips (``AirField.step_reference``'s, bit for bit).
+             rules: tuple[bool, bool, int],
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, bool]:
+    """One step's air forces of K strips (``AirField.step_reference``'s, bit for bit), if
+    the state is finite.
 
     Args:
         Q: the strips' positions (K, nq) (planar joint x, z, theta, then the joint angles).
@@ -199,23 +260,27 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
         xi: this step's vibration draws (K, N).
         tables: (link lengths, their halves, the face weight table's s and G, law 4's rim
             positions), 1-D arrays.
-        geo: [thickness, R, g_s, h_e, spread, uncovered gap, rim weight, permeance, jet scale].
-        law: [A, g*, jet bound, drag factor C, supply flow Q (m^3/s)] at this moment.
+        geo: the field's constants (``KernelGeometry``'s fields, an array).
+        law: laws 2 and 6 and the supply flow at this moment (``KernelLaw``'s, an array).
         turbulence: C x i x turbulence intensity (the reference's Python complex).
         rules: (porous: law 5 applies, ``NUMPY_FUSES_CMUL``, ``NUMPY_CABS_MODE``).
 
     Returns:
         (the total link forces f (K, N) complex, the generalized forces (K, nq), the reaction
-        rows [tau; f] in S (K, 6), whether any gripper has a reaction).
+        rows [tau; f] in S (K, 6), whether any gripper has a reaction, whether the state is
+        finite: if not, nothing is computed, and the caller runs the reference, whose NaN
+        and inf propagate as numpy's do).
     """
     x_T, z_T, p_STc, p_SG = frames
     K, nq = Q.shape
     N = nq - 2
-    thick, Rf = geo[0], geo[1]
+    thick, Rf = geo[THICKNESS], geo[FACE_RADIUS]
     fused = rules[1]
     f = np.zeros((K, N), dtype=np.complex128)
     gen = np.empty((K, nq))
     w_S = np.zeros((K, 6))
+    if not _finite(Q, frames, y_SG):
+        return f, gen, w_S, False, False
     e = np.empty(N, dtype=np.complex128)
     nodes = np.empty(N + 1, dtype=np.complex128)
     centres = np.empty(N, dtype=np.complex128)
@@ -237,7 +302,7 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
         if any_inside:
             _suction_row(e, nodes, s, z, axes, tables, geo, law, rules, suction)
         jet[:] = 0.0
-        if geo[8] > 0.0:
+        if geo[JET_SCALE] > 0.0:
             _jet_row(e, s, z, axes, xi[k], tables, geo, law, turbulence, rules, jet)
         for j in range(N):
             f[k, j] = suction[j] + jet[j]
@@ -250,4 +315,4 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
         w_S[k, 2] = -ry * F_G.real
         w_S[k, 3] = F_G.real
         w_S[k, 5] = F_G.imag
-    return f, gen, w_S, any_reaction
+    return f, gen, w_S, any_reaction, True

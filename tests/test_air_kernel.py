@@ -132,8 +132,9 @@ def test_the_clipped_jet_and_a_fully_redirected_one_match_too(kernel_calls):
 
 
 def test_longer_strips_no_supply_flow_and_a_nan_state_run_the_reference(kernel_calls):
-    """More than MAX_LINKS links, a porous leak with no supply flow, and a state with a NaN:
-    the reference's result (NaN where it gives NaN), and the kernel not called."""
+    """More than MAX_LINKS links and a porous leak with no supply flow: the reference's
+    result, the kernel not called; a state with a NaN: the kernel finds it not finite, and
+    the reference's result (NaN where it gives NaN) is returned."""
     rng = np.random.default_rng(3)
     field = _field(MAX_LINKS + 6, 2, porous=True, redirect=False)
     state = _random_state(rng, 2, MAX_LINKS + 6)
@@ -143,13 +144,12 @@ def test_longer_strips_no_supply_flow_and_a_nan_state_run_the_reference(kernel_c
     state = _random_state(rng, 2, 20)
     _same(no_flow.step(*state, 1.0), no_flow.step_reference(*state, 1.0))
     field = _field(20, 2, porous=False, redirect=False)
+    assert kernel_calls == []
     Q = state[0].copy()
     Q[1, 7] = np.nan
     out = field.step(Q, *state[1:], 1.0)
-    assert out is not None and np.isnan(out.gen[1]).any()
+    assert out is not None and np.isnan(out.gen[1]).any() and np.isfinite(out.gen[0]).all()
     _same(out, field.step_reference(Q, *state[1:], 1.0))
-    assert kernel_calls == []
-    field.step(*state, 1.0)
     assert kernel_calls == [1]
 
 
