@@ -10,6 +10,7 @@ Drake system.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -36,6 +37,21 @@ RIM_SAMPLES = 24
 MAX_LINKS = 64
 """The most links ``AirField.step`` runs compiled (the kernel's row sums are numpy's pairwise
 sums of up to 64 complex items); longer strips run the numpy reference."""
+
+
+_kernel_trusted = True
+"""False once a field's first compiled step differed from the reference in this process (a
+stale numba cache, or numpy loops the probe did not see): every later step runs the
+reference."""
+
+
+def _same_forces(a: StepForces, b: StepForces | None) -> bool:
+    """The same values (a zero's sign aside), NaN where NaN."""
+    if b is None or (a.reaction_S is None) != (b.reaction_S is None):
+        return False
+    eq = np.array_equal
+    return eq(a.total, b.total) and eq(a.gen, b.gen) and (
+        a.reaction_S is None or eq(a.reaction_S, b.reaction_S))
 
 
 class StepForces(NamedTuple):
@@ -97,6 +113,7 @@ class AirField:
         self._release = None if release is None else (float(release[0]), float(release[1]))
         self._t_on = float(t_air_on_s)
         self._is_porous = bool(porous)
+        self._kernel_checked = False  # the first compiled step is checked (``_checked``)
         self._jet_scale = (1.0 - constants.g2_redirected_fraction) if redirect else 1.0
         self._init_laws(pressure_kpa, duration_s, list(seeds))
 
@@ -219,7 +236,9 @@ class AirField:
         (``cell.air_kernel.air_step``); the reference itself for more than ``MAX_LINKS`` links,
         a porous leak at no supply flow, a state that is not finite (NaN and inf propagate as
         numpy's do), or where ``cell.numpy_rules`` does not reproduce numpy
-        (``NUMPY_RULES_EXACT``).
+        (``NUMPY_RULES_EXACT``). Each field's first compiled step is checked against the
+        reference (0.6 ms); if they differ, a warning, and the reference for the rest of the
+        process.
 
         Raises:
             ValueError: Q is not (K, N + 2) for this field's N-link strips, or a frame array
@@ -236,7 +255,7 @@ class AirField:
             return None
         A, g_star, jet_bound, drag = self._laws_at(P)
         flow = self._supply_flow(P) if self._is_porous else 1.0
-        if N > MAX_LINKS or flow <= 0.0 or not NUMPY_RULES_EXACT:
+        if N > MAX_LINKS or flow <= 0.0 or not NUMPY_RULES_EXACT or not _kernel_trusted:
             return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
         k = int(t * self._vib_rate) % self._xi.shape[0]
         law = np.array(KernelLaw(A, g_star, jet_bound, drag, flow))
@@ -247,7 +266,22 @@ class AirField:
             self._geo, law, drag * self._i_turbulence, self._rules)
         if not finite:
             return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
-        return StepForces(f, gen, w_S if any_reaction else None)
+        out = StepForces(f, gen, w_S if any_reaction else None)
+        if not self._kernel_checked:
+            return self._checked(out, self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t))
+        return out
+
+    def _checked(self, out: StepForces, ref: StepForces | None) -> StepForces | None:
+        """The field's first compiled step against the reference: the reference's result,
+        and if they differ a warning and the reference from then on, in this process."""
+        global _kernel_trusted
+        self._kernel_checked = True
+        if not _same_forces(out, ref):
+            _kernel_trusted = False
+            warnings.warn("the compiled air step differs from its numpy reference here (a "
+                          "stale numba cache? delete cell/__pycache__/air_kernel.*.nb[ic]): "
+                          "running the reference", RuntimeWarning, stacklevel=3)
+        return ref
 
     def link_forces(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
                     centres: NDArray[np.complex128], x_T: NDArray[np.complex128],

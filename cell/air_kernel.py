@@ -10,7 +10,7 @@ and interpolation (``cell.numpy_rules``), so its results are the reference's **b
 reproduces numpy (``cell.numpy_rules.NUMPY_RULES_EXACT``) and the state is finite:
 ``AirField.step`` runs the reference otherwise. The numpy reference stays the readable
 statement of the laws (``cell.air_field``) and this kernel's oracle; the pneumatic system runs
-this one (``cell.pneumatic.AIR_KERNELS``). Compiled on first use and cached on disk (numba's
+this one (``cell.scenario_settings.AIR_KERNELS``). Compiled on first use and cached on disk (numba's
 ``cache=True``: about 15 s once per machine; dropped when ``cell.numpy_rules`` changes,
 ``drop_stale_cache``).
 """
@@ -42,10 +42,10 @@ drop_stale_cache(Path(__file__), [Path(numpy_rules.__file__)])
 
 
 class KernelGeometry(NamedTuple):
-    """The field's constants as ``air_step`` reads them (``cell.air_laws.PneumaticConstants``'
-    of the same names, and two derived ones), passed as ``np.array(KernelGeometry(...))``:
-    numba dispatches an array several times faster than a named tuple, and the kernel reads
-    it by the indices below."""
+    """The field's constants as ``air_step`` reads them (the strip's thickness,
+    ``cell.air_laws.PneumaticConstants``' fields of the same names, and two derived ones),
+    passed as ``np.array(KernelGeometry(...))``: numba dispatches an array several times
+    faster than a named tuple, and the kernel reads it by the indices below."""
 
     thickness_m: float
     face_radius_m: float

@@ -12,17 +12,17 @@ numpy at import, ``NUMPY_RULES_EXACT``, and tested in ``tests/test_numpy_rules.p
   sum: 8 real or 4 complex accumulators, then the tail; rows of up to 128 real or 64 complex
   items, which is all the kernel sums);
 - ``interp``: ``np.interp`` at one point (the last knot at or left of x; a knot hit exactly
-  returns its value; slope (x - x_j) + f_j, retried from the right if NaN).
-
+  returns its value; slope (x - x_j) + f_j, retried from the right if NaN);
 - ``unit``: exp(i phi) as numpy's complex exp gives it for a purely imaginary argument (cos phi
   + i sin phi, libm's).
 
-No fast-math anywhere: LLVM contracts nothing numpy does not. Compiled on first use and cached
-beside the module (numba's ``cache=True``). The rules are numpy's on the CPUs and builds probed
-so far (x86-64 with FMA3, numpy 2.x); on another, a rule that does not reproduce numpy is named
-in ``NUMPY_RULES_MISSED`` and ``cell.air_field.AirField.step`` then runs the numpy reference.
-Equal means equal values: a zero's sign may differ (numpy's row sums start from +0.0 where a
-row is all -0.0), which no later operation here can see but ``np.signbit`` can.
+No fast-math anywhere: LLVM contracts nothing numpy does not. Compiled once and cached beside
+the module (numba's ``cache=True``); the probe compiles (or loads) its row helpers at import.
+The rules are numpy's on the CPUs and builds probed so far (x86-64 with FMA3, numpy 2.x); on
+another, a rule that does not reproduce numpy is named in ``NUMPY_RULES_MISSED`` and
+``cell.air_field.AirField.step`` then runs the numpy reference. Equal means equal values: a
+zero's sign may differ (numpy's row sums start from +0.0 where a row is all -0.0), which no
+later operation here can see but ``np.signbit`` can.
 """
 
 from __future__ import annotations
@@ -246,15 +246,21 @@ def _equal(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(np.array_equal(a, b, equal_nan=True))
 
 
+def probe_factors(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The probe's complex factors (256 each, contiguous, parts over 8 decades)."""
+    rng = np.random.default_rng(seed)
+    a, b = (rng.standard_normal((2, 256)) * 10.0 ** rng.integers(-4, 4, (2, 256)) for _ in "ab")
+    return a[0] + 1j * a[1], b[0] + 1j * b[1]
+
+
 def probe_numpy_rules(seed: int = 0) -> tuple[bool, int, tuple[str, ...]]:
     """(whether numpy's complex product is fused here, the ``cabs`` mode of its complex
     absolute value, the names of the rules that do not reproduce numpy), from random numbers
     (``seed``) and the edge cases the kernel meets: knots hit exactly, flat runs, points out of
     range and NaN for ``interp``; every row length the kernel sums (0-128 real, 0-64 complex),
     as 1-D sums and as the reference's row sums of a (K, n) array."""
-    rng = np.random.default_rng(seed)
-    a = rng.standard_normal(256) + 1j * rng.standard_normal(256)
-    b = rng.standard_normal(256) + 1j * rng.standard_normal(256)
+    a, b = probe_factors(seed)
+    rng = np.random.default_rng(seed + 1)
     missed: list[str] = []
     fused = _equal(_cmul_row(a, b, True), a * b)
     if not fused and not _equal(_cmul_row(a, b, False), a * b):
@@ -297,16 +303,22 @@ def drop_stale_cache(module_file: Path, dependencies: Sequence[Path]) -> int:
     ``<stem>.*.nbi`` / ``.nbc``) where any dependency's source is newer than it, and returns
     how many files went. numba keys a cached function on its own file's stamp only, so a
     kernel that inlines another module's functions (``cell.air_kernel`` inlines these rules)
-    would keep running their old code after an edit. A cache elsewhere (numba's user-wide one,
-    for a read-only install) is left alone: reinstalling rewrites the module file too."""
+    would keep running their old code after an edit. Not covered: a cache elsewhere
+    (``NUMBA_CACHE_DIR``, or numba's user-wide one for a read-only install) and a process that
+    imported the old rules and compiles after the edit; ``cell.air_field`` checks the kernel
+    against the reference once per process for those. A file that cannot be read or removed
+    is left alone (the cache then stays, and that check decides)."""
     cache = module_file.parent / "__pycache__"
-    newest = max((d.stat().st_mtime for d in dependencies), default=-math.inf)
+    try:
+        newest = max((d.stat().st_mtime for d in dependencies), default=-math.inf)
+    except OSError:
+        return 0
     gone = 0
     for f in (*cache.glob(f"{module_file.stem}.*.nbi"), *cache.glob(f"{module_file.stem}.*.nbc")):
         try:
             if f.stat().st_mtime < newest:
                 f.unlink()
                 gone += 1
-        except FileNotFoundError:  # another process dropped it first
+        except OSError:  # another process dropped it first, or it is not ours to remove
             pass
     return gone

@@ -23,14 +23,16 @@ C = Scenario().air()
 
 
 @pytest.fixture
-def kernel_calls(monkeypatch) -> list[int]:
-    """Counts the compiled kernel's calls (one entry per call)."""
-    calls: list[int] = []
+def kernel_calls(monkeypatch) -> list[bool]:
+    """The compiled kernel's calls: one entry per call, whether it found the state finite
+    (and so computed the forces the step returns)."""
+    calls: list[bool] = []
     kernel = air_field.air_step
 
     def counted(*args):
-        calls.append(1)
-        return kernel(*args)
+        out = kernel(*args)
+        calls.append(bool(out[4]))
+        return out
 
     monkeypatch.setattr(air_field, "air_step", counted)
     return calls
@@ -102,7 +104,7 @@ def test_the_compiled_step_is_the_reference_bit_for_bit(N, porous, redirect, ker
             _same(field.step(*state, t), ref)
             sucked += ref is not None and ref.reaction_S is not None
     assert sucked > 50  # the suction branch ran (not only the jet)
-    assert len(kernel_calls) == 100  # 4 of the 5 times have the air on, 25 states each
+    assert kernel_calls == [True] * 100  # 4 of the 5 times have the air on, 25 states each
 
 
 def test_the_clipped_jet_and_a_fully_redirected_one_match_too(kernel_calls):
@@ -128,7 +130,7 @@ def test_the_clipped_jet_and_a_fully_redirected_one_match_too(kernel_calls):
                     side_total = np.abs(np.where(side, out[1], 0.0).sum(axis=1))
                     clipped += int(np.isclose(side_total, bound, rtol=1e-9).sum())
     assert clipped > 10  # the bound did bind
-    assert len(kernel_calls) == 80
+    assert kernel_calls == [True] * 80
 
 
 def test_longer_strips_no_supply_flow_and_a_nan_state_run_the_reference(kernel_calls):
@@ -145,12 +147,48 @@ def test_longer_strips_no_supply_flow_and_a_nan_state_run_the_reference(kernel_c
     _same(no_flow.step(*state, 1.0), no_flow.step_reference(*state, 1.0))
     field = _field(20, 2, porous=False, redirect=False)
     assert kernel_calls == []
-    Q = state[0].copy()
-    Q[1, 7] = np.nan
-    out = field.step(Q, *state[1:], 1.0)
-    assert out is not None and np.isnan(out.gen[1]).any() and np.isfinite(out.gen[0]).all()
-    _same(out, field.step_reference(Q, *state[1:], 1.0))
-    assert kernel_calls == [1]
+    for i, name in enumerate(("Q", "x_T", "z_T", "p_STc", "p_SG", "y_SG")):
+        bad = [v.copy() for v in state]
+        bad[i][1 if i else (1, 7)] = np.nan if i % 2 else np.inf
+        with np.errstate(all="ignore"):  # the reference computes with the NaN / inf
+            out = field.step(*bad, 1.0)
+            ref = field.step_reference(*bad, 1.0)
+        assert out is not None, name
+        w = np.zeros((2, 6)) if out.reaction_S is None else out.reaction_S
+        rows = [np.concatenate([out.total[k].view(np.float64), out.gen[k], w[k]])
+                for k in (0, 1)]
+        assert np.isfinite(rows[0]).all() and not np.isfinite(rows[1]).all(), name
+        _same(out, ref)
+    assert kernel_calls == [False] * 6  # the kernel saw each, and the reference answered
+
+
+def test_the_reference_runs_where_the_rules_or_the_first_check_fail(monkeypatch, kernel_calls):
+    """Where the probe found a rule that does not reproduce numpy, the kernel is not called;
+    where a field's first compiled step differs from the reference (a stale cache, say), a
+    warning, the reference's result, and the reference from then on."""
+    rng = np.random.default_rng(5)
+    state = _random_state(rng, 2, 20)
+    monkeypatch.setattr(air_field, "NUMPY_RULES_EXACT", False)
+    field = _field(20, 2, porous=False, redirect=False)
+    _same(field.step(*state, 1.0), field.step_reference(*state, 1.0))
+    assert kernel_calls == []
+    monkeypatch.setattr(air_field, "NUMPY_RULES_EXACT", True)
+    monkeypatch.setattr(air_field, "_kernel_trusted", True)
+    kernel = air_field.air_step
+
+    def off_by_one_ulp(*args):
+        f, gen, w_S, any_reaction, finite = kernel(*args)
+        return f, np.nextafter(gen, np.inf), w_S, any_reaction, finite
+
+    monkeypatch.setattr(air_field, "air_step", off_by_one_ulp)
+    field = _field(20, 2, porous=False, redirect=False)
+    with pytest.warns(RuntimeWarning, match="differs from its numpy reference"):
+        out = field.step(*state, 1.0)
+    _same(out, field.step_reference(*state, 1.0))
+    assert not air_field._kernel_trusted
+    later = _field(20, 2, porous=False, redirect=False)
+    state = _random_state(rng, 2, 20)
+    _same(later.step(*state, 1.0), later.step_reference(*state, 1.0))
 
 
 def test_a_state_of_the_wrong_shape_is_refused():
@@ -200,6 +238,7 @@ def test_a_whole_lift_is_the_same_with_either_kernel(monkeypatch, kernel_calls):
                           scenario=sc, path=nominal_path(sc, 3, "A", dx),
                           options=LiftOptions(stop_when_dropped=True, visuals=False))
         samples.append(r.samples)
-        assert (len(kernel_calls) > 1000) == (kernel == "compiled")
+        calls, kernel_calls[:] = list(kernel_calls), []
+        assert (len(calls) > 1000 and all(calls)) if kernel == "compiled" else calls == []
     assert len(samples[0]) > 100
     assert samples[0].equals(samples[1])

@@ -23,12 +23,18 @@ def test_every_rule_reproduces_numpy_here():
 def test_the_probe_would_see_a_wrong_rule():
     """The probe's inputs tell the rules apart: the other product rule and the other |z|
     modes do not reproduce numpy on them, so a wrong choice cannot pass unseen."""
-    rng = np.random.default_rng(0)
-    a = rng.standard_normal(256) + 1j * rng.standard_normal(256)
-    b = rng.standard_normal(256) + 1j * rng.standard_normal(256)
+    a, b = nr.probe_factors(0)
     assert not np.array_equal(nr._cmul_row(a, b, not nr.NUMPY_FUSES_CMUL), a * b)
     for mode in {0, 1, 2} - {nr.NUMPY_CABS_MODE}:
         assert not np.array_equal(nr._cabs_row(a, mode), np.abs(a))
+
+
+def test_the_probe_names_a_rule_that_misses(monkeypatch):
+    """A rule whose compiled twin is off (here interp's, by one ulp) is named, and the rules
+    are then not exact."""
+    row = nr._interp_row
+    monkeypatch.setattr(nr, "_interp_row", lambda *a: np.nextafter(row(*a), np.inf))
+    assert nr.probe_numpy_rules()[2] == ("interp",)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -58,8 +64,9 @@ def test_abs_product_and_unit_at_the_edges():
     """|z| of zeros, infinities, NaN, subnormals and huge parts; products of the same; exp(i
     phi) at the quarter turns and large angles."""
     edge = np.array([0.0, -0.0, 1e-310, -3e-320, 1e300, -1e308, np.inf, -np.inf, np.nan, 1.0])
-    with np.errstate(invalid="ignore"):
-        z = (edge[:, None] + 1j * edge[None, :]).ravel()
+    z = np.empty(edge.size ** 2, dtype=np.complex128)
+    z.real = np.repeat(edge, edge.size)
+    z.imag = np.tile(edge, edge.size)  # every pair, (finite, +-inf) among them
     np.testing.assert_array_equal(nr._cabs_row(z, nr.NUMPY_CABS_MODE), np.abs(z))
     w = z[::-1].copy()
     with np.errstate(all="ignore"):

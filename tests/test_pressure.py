@@ -182,6 +182,8 @@ def test_input_error_survives_a_process_pool():
     err = pickle.loads(pickle.dumps(InputError("DEXLIFT_AIR_KERNEL", "one of compiled, numpy",
                                                "fortran", detail="an environment variable")))
     assert isinstance(err, InputError) and err.field == "DEXLIFT_AIR_KERNEL"
+    assert (err.accepted, err.got, err.detail) == ("one of compiled, numpy", "fortran",
+                                                   "an environment variable")
     assert str(err) == ("DEXLIFT_AIR_KERNEL: expected one of compiled, numpy, got 'fortran' "
                         "(an environment variable)")
 
