@@ -258,7 +258,7 @@ def classic_path(
     segments.append(["reorient"] * n_turn)
     z_lift = catenary.heights(z_end, step, start_m=z_turn)
     zs.append(z_lift)
-    alphas.append(np.full(z_lift.shape, 0.5 * np.pi))
+    alphas.append(np.full(len(z_lift), 0.5 * np.pi))
     segments.append(["lift"] * len(z_lift))
 
     z_S = np.concatenate(zs)
