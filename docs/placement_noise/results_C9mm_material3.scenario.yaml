@@ -1,4 +1,4 @@
-# resolved dexlift scenario of results_3.csv
+# resolved dexlift scenario of results_C9mm_material3.csv
 material: 4
 material_file: ''
 strip_length_m: 0.0
@@ -26,6 +26,9 @@ simulation:
   compensate_payload: true
   placement_noise_m: 0.002
   placement_noise_yaw_deg: 0.5
+  static_friction_ratio: 1.0
+  breakaway_speed_m_per_s: 0.002
+  grip_stiction: true
 random_seed: 0
 plant_config:
   time_step: 0.002
