@@ -132,7 +132,7 @@ def simulate_lift_batch(*, material: Material, method: str, pressure_kpa: float,
         builder, plant_config=config, material=material,
         X_WS=placement_X_WS(sc.strip_placement()), num_links=sim.num_links,
         gripper_name=m.gripper, carriers=carriers, visuals=False,
-        grip_stiction=sim.grip_stiction)
+        grip_stiction=sim.grip_stiction, fine_link_m=sim.fine_link_m)
     ctx0 = plant.CreateDefaultContext()
     stages = StageTimes(grasp_s=sim.grasp_s, hold_s=sim.hold_s)
     motions = [carrier.motion(plant, rig.carrier, path=path, stages=stages,

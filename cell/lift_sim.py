@@ -108,7 +108,7 @@ def simulate_lift(*, material: Material, method: str, pressure_kpa: float,
         builder, plant_config=sc.plant_config, material=material,
         X_WS=placement_X_WS(sc.strip_placement()), num_links=sim.num_links,
         gripper_name=m.gripper, carriers=[carrier], visuals=opts.visuals,
-        grip_stiction=sim.grip_stiction)
+        grip_stiction=sim.grip_stiction, fine_link_m=sim.fine_link_m)
     tcp_frame = rig.tcp_frame(plant, path.tcp)
     X_FT = plant.CalcRelativeTransform(plant.CreateDefaultContext(), rig.carrier.flange,
                                        tcp_frame)

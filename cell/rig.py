@@ -37,7 +37,7 @@ from dexlift.cell.carriers import Carrier, CarrierHandles
 from dexlift.cell.grip_stiction import add_grip_tie
 from dexlift.cell.scenario import Scenario
 from dexlift.cell.station import Cell, build_cell, idle_arm_locks
-from dexlift.cell.strip import Strip, add_strip, set_friction
+from dexlift.cell.strip import DEFAULT_FINE_LINK_M, Strip, add_strip, set_friction
 from dexlift.models import PACKAGE_XML
 from dexlift.planning.geometry import COVERING_TOP_Z_M, StripPlacement
 from dexlift.planning.materials import Material
@@ -121,15 +121,16 @@ def add_table(plant: MultibodyPlant, parser: Parser, *, X_WS: RigidTransform, le
 def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser, *,
                   material: Material, X_WS: RigidTransform, num_links: int, gripper_name: str,
                   carrier: Carrier, strip_name: str = "strip", visuals: bool = True,
-                  grip_stiction: bool = True) -> Rig:
+                  grip_stiction: bool = True, fine_link_m: float = DEFAULT_FINE_LINK_M) -> Rig:
     """Adds one rig (module docstring) with its table centred under the strip and the
     covering's top at X_WS's height (before Finalize). Several share a plant when the parser
     renames repeated models and each strip and carrier has its own name. ``grip_stiction``
-    adds the strip's grip tie (``cell.grip_stiction``)."""
+    adds the strip's grip tie (``cell.grip_stiction``); ``fine_link_m``: the strip's links over
+    its gripped end (m, ``cell.strip.link_lengths``)."""
     table_body = add_table(plant, parser, X_WS=X_WS, length_m=material.length_m,
                            visuals=visuals)
     strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
-                      name=strip_name, visual=visuals)
+                      fine_link_m=fine_link_m, name=strip_name, visual=visuals)
     handles = carrier.add_to_plant(plant, X_WS)
     nano = _add_model(parser, "package://dexlift/nano17/nano17.sdf", visuals)
     plant.WeldFrames(handles.flange, plant.GetFrameByName("nano17_mount", nano))
@@ -146,11 +147,13 @@ def add_table_rig(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser
 def build_table_rigs(builder: DiagramBuilder, *, plant_config: MultibodyPlantConfig,
                      material: Material, X_WS: RigidTransform, num_links: int,
                      gripper_name: str, carriers: Sequence[Carrier],
-                     visuals: bool = True,
-                     grip_stiction: bool = True) -> tuple[MultibodyPlant, SceneGraph, list[Rig]]:
+                     visuals: bool = True, grip_stiction: bool = True,
+                     fine_link_m: float = DEFAULT_FINE_LINK_M,
+                     ) -> tuple[MultibodyPlant, SceneGraph, list[Rig]]:
     """K = len(carriers) rigs in one new plant, rig k's strip at X_WS moved k
     ``COPY_SPACING_M`` along y_W; finalised. Rig k's models are named ``strip_k``, ... when
-    K > 1, ``strip``, ... when K = 1. ``grip_stiction``: each strip gets its grip tie."""
+    K > 1, ``strip``, ... when K = 1. ``grip_stiction``: each strip gets its grip tie;
+    ``fine_link_m``: the strips' links over the gripped end (m)."""
     plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     parser = Parser(plant)
     parser.package_map().AddPackageXml(str(PACKAGE_XML))
@@ -163,7 +166,7 @@ def build_table_rigs(builder: DiagramBuilder, *, plant_config: MultibodyPlantCon
             plant, scene_graph, parser, material=material, X_WS=X_WSk, num_links=num_links,
             gripper_name=gripper_name, carrier=carrier,
             strip_name="strip" if len(carriers) == 1 else f"strip_{k}", visuals=visuals,
-            grip_stiction=grip_stiction))
+            grip_stiction=grip_stiction, fine_link_m=fine_link_m))
     plant.Finalize()
     return plant, scene_graph, rigs
 
@@ -211,7 +214,8 @@ def build_cell_rig(builder: DiagramBuilder, *, scenario: Scenario, material: Mat
     added: dict = {}
 
     def add_models(plant: MultibodyPlant, scene_graph: SceneGraph, parser: Parser) -> None:
-        strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links)
+        strip = add_strip(plant, scene_graph, material=material, X_WS=X_WS, num_links=num_links,
+                          fine_link_m=scenario.simulation.fine_link_m)
         nano = plant.GetModelInstanceByName("nano17")
         gripper_body = plant.GetBodyByName("gripper_body", plant.GetModelInstanceByName("gripper"))
         table_body = plant.GetBodyByName("table", plant.GetModelInstanceByName("table"))

@@ -10,6 +10,7 @@ import os
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from dexlift.cell.strip import DEFAULT_FINE_LINK_M
 from dexlift.planning.errors import InputError
 from dexlift.planning.geometry import RATED_SUPPLY_PRESSURE_KPA
 
@@ -78,6 +79,12 @@ class SimulationSettings:
             (``cell.grip_stiction``: a tangential tie that lets go at f N_c), instead of
             creeping along the face at the contact solver's regularised-friction speed (about
             0.2-1 mm/s at 2 ms); False is the model before it.
+        fine_link_m: the length (m) of the strip's fine links over its gripped end (the last
+            0.10 m, ``cell.strip.link_lengths``), 10 mm by default: its nodes, where contact
+            is resolved, lie that far apart across the gripper's face and rim. A
+            discretisation setting, not physics: the one-trial grasp threshold depends on it
+            (README, where the strip lies); halving it needs 10 more links for the same coarse
+            part (``num_links``).
     """
 
     num_links: int = 50
@@ -91,6 +98,7 @@ class SimulationSettings:
     static_friction_ratio: float = 1.0
     breakaway_speed_m_per_s: float = 0.002
     grip_stiction: bool = True
+    fine_link_m: float = DEFAULT_FINE_LINK_M
 
 
 DISCRETE_CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")
@@ -113,6 +121,10 @@ LENGTH_RANGE_M = (0.1, 5.0)
 STEP_RANGE_M = (1e-4, 0.05)
 """Accepted waypoint spacings of a lift path (m)."""
 
+FINE_LINK_RANGE_M = (0.002, 0.02)
+"""Accepted fine-link lengths over the gripped end (m): 2-20 mm (below 2 mm a 0.10 m fine part
+is 50 links and more; above 20 mm the 50 mm face holds two nodes)."""
+
 STATIC_FRICTION_RATIO_RANGE = (1.0, 1.9)
 """Accepted mu_s / mu_k. Under Drake's harmonic combination a covering coefficient pairs with the
 strip's mu_strip = max(k, f) to r k only if r k < 2 mu_strip (``cell.strip.partner_mu``),
@@ -134,6 +146,7 @@ FIELD_RANGES: dict[str, tuple[float, float, str]] = {
     "simulation.static_friction_ratio": (*STATIC_FRICTION_RATIO_RANGE,
                                          " (mu_s / mu_k of the strip on the covering)"),
     "simulation.breakaway_speed_m_per_s": (*BREAKAWAY_SPEED_RANGE_M_PER_S, " m/s"),
+    "simulation.fine_link_m": (*FINE_LINK_RANGE_M, " m (the strip's links over its gripped end)"),
     "planning.step_m": (*STEP_RANGE_M, " m"),
     "planning.max_tcp_speed_m_per_s": (1e-3, 1.0, " m/s"),
     "planning.duration_s": (0.0, MAX_PLAN_DURATION_S, " s (0: the shortest under the limits)"),

@@ -2,7 +2,8 @@
 
     python scripts/placement_sensitivity.py [--materials 3,4] [--methods AD]
                                             [--dx-mm=-4,-3,-2,-1,0,2,4,6,8] [--seed 0]
-                                            [--start results.csv] [--workers 2] [-o DIR]
+                                            [--start results.csv] [--workers 2]
+                                            [--scenario-text YAML] [-o DIR]
 
 The pressure study's trials differ by a seeded placement noise (``cell.study_trials``: the
 strip lies dx further along x_S than the planned path assumes, dx ~ N(0, 2 mm), an ESTIMATE);
@@ -37,6 +38,7 @@ from dexlift.cell.pressure_study import grid_threshold_kpa
 from dexlift.cell.scenario import Scenario, load_scenario
 from dexlift.cell.scenario_settings import SEED_RANGE
 from dexlift.cell.study_trials import nominal_path, outcome
+from dexlift.planning.errors import InputError
 from dexlift.planning.paths import LiftPath
 
 DEFAULT_START_KPA = 100.0
@@ -52,11 +54,12 @@ def trial_held(pressure_kpa: float, *, scenario: Scenario, material_number: int,
     return outcome(r)[0]
 
 
-def one_search(job: tuple[int, str, float, float], *, seed: int) -> dict:
-    """The threshold of one (material, method, dx m, start kPa), in the study's scenario
-    (loaded, and the shifted path made, once per search)."""
+def one_search(job: tuple[int, str, float, float], *, seed: int,
+               scenario_text: str | None = None) -> dict:
+    """The threshold of one (material, method, dx m, start kPa), in the study's scenario with
+    ``scenario_text``'s overrides (loaded, and the shifted path made, once per search)."""
     n, method, dx_m, start = job
-    sc = load_scenario(name="study")
+    sc = load_scenario(name="study", text=scenario_text)
     path = nominal_path(sc, n, method, dx_m)
     probes: list[float] = []
 
@@ -126,17 +129,22 @@ def main() -> int:
     ap.add_argument("--start", type=Path, default=None,
                     help="a study's results.csv: start each search at its P_min")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--scenario-text", metavar="YAML",
+                    help="YAML overriding fields of the study scenario, e.g. "
+                         "'{simulation: {num_links: 30, fine_link_m: 0.005}}'")
     ap.add_argument("-o", "--output-dir", type=Path)
     args = ap.parse_args()
     try:
         materials, methods, dxs, start = _parse(args)
-    except BadFlagError as err:
+        load_scenario(name="study", text=args.scenario_text)  # checked before any work
+    except (BadFlagError, InputError) as err:
         print(err, file=sys.stderr)
         return 2
     jobs = [(n, m, dx, start.get((n, m), DEFAULT_START_KPA))
             for n in materials for m in methods for dx in dxs]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        rows = list(pool.map(partial(one_search, seed=args.seed), jobs))
+        rows = list(pool.map(partial(one_search, seed=args.seed,
+                                     scenario_text=args.scenario_text), jobs))
     table = pd.DataFrame(rows)
     print(table.pivot_table(index=["material", "dx_mm", "C_mm"], columns="method",
                             values="threshold_kpa").to_string())

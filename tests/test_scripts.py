@@ -54,6 +54,8 @@ def test_every_script_has_help(name):
     ("placement_sensitivity.py", ["--dx-mm", "-20"], "--dx-mm"),
     ("placement_sensitivity.py", ["--materials", "0"], "--materials"),
     ("placement_sensitivity.py", ["--methods", "X"], "--methods"),
+    ("placement_sensitivity.py", ["--scenario-text", "{simulation: {fine_link_m: 0.5}}"],
+     "simulation.fine_link_m"),
     ("judge_rate.py", ["--materials", "5"], "--materials"),
     ("judge_rate.py", ["--methods", "AE"], "--methods"),
     ("judge_rate.py", ["--results", "/nonexistent/results.csv"], "--results"),

@@ -252,3 +252,33 @@ def test_payload_wrenches_are_the_static_reaction_at_every_orientation() -> None
         assert np.array_equal(W[k], payload_wrench(m, p, R[k]))
     # rotated 90 deg about x, the sensor's y axis points up: the reaction is +m g along y_S
     assert np.allclose(W[0, :3], [0.0, m * GRAVITY_M_PER_S2, 0.0], atol=1e-12)
+
+
+def test_scenario_fine_link_length_reaches_the_plants_strip() -> None:
+    """``simulation.fine_link_m`` sets the gripped end's links in the built plant: the link
+    centres, read from the plant's kinematics at rest, lie 5 mm apart over the last 0.10 m and
+    40 mm apart over the rest (30 links of a 0.5 m strip), and a value out of range is refused
+    naming the field."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    from dexlift.cell.carriers import PlanarCarrier
+    from dexlift.cell.rig import build_table_rigs, placement_X_WS
+    from dexlift.cell.scenario import load_scenario
+    from dexlift.planning.errors import InputError
+
+    sc = load_scenario(name="study", text="{simulation: {num_links: 30, fine_link_m: 0.005}}")
+    mat = sc.material_of(2)
+    assert mat.length_m == pytest.approx(0.5)
+    plant, _, (rig,) = build_table_rigs(
+        DiagramBuilder(), plant_config=sc.plant_config, material=mat,
+        X_WS=placement_X_WS(sc.strip_placement()), num_links=sc.simulation.num_links,
+        gripper_name="g2", carriers=[PlanarCarrier(tcp_speed_m_per_s=0.05)], visuals=False,
+        fine_link_m=sc.simulation.fine_link_m)
+    ctx = plant.CreateDefaultContext()
+    p_W = np.array([b.EvalPoseInWorld(ctx).translation() for b in rig.strip.bodies])
+    spacing = np.linalg.norm(np.diff(p_W, axis=0), axis=1)
+    assert len(rig.strip.bodies) == 30
+    assert np.allclose(spacing[-19:], 0.005, atol=1e-9)
+    assert np.allclose(spacing[:9], 0.04, atol=1e-9)
+    with pytest.raises(InputError, match=r"simulation\.fine_link_m"):
+        load_scenario(name="study", text="{simulation: {fine_link_m: 0.05}}")
