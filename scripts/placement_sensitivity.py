@@ -9,15 +9,17 @@ The pressure study's trials differ by a seeded placement noise (``cell.study_tri
 strip lies dx further along x_S than the planned path assumes, dx ~ N(0, 2 mm), an ESTIMATE);
 a search's P_min is the largest of its 11 trials' thresholds, so the trials with the largest
 |dx| can set it. This script isolates that: for each material, method and dx it finds the
-least pressure on the 5 kPa grid at which one planar trial (the study's scenario, vibration
-seed ``--seed``, the strip shifted by dx and nothing else) holds the strip, assuming, as the
+least pressure on the 5 kPa grid at which one planar trial (the study's scenario with
+``--scenario-text``'s overrides, vibration seed ``--seed``, the strip shifted by dx and
+nothing else) holds the strip, assuming, as the
 study's bisect does, that holding is monotone in the pressure. A strip shifted by dx < 0
 (towards -x_S, its free end's side) has its gripped edge |dx| nearer the face: C, the edge's
 overhang beyond the face (5 mm), becomes C + dx, and the lifted length L grows by |dx|; dx > 0
 the reverse.
 
-Writes ``placement_thresholds.csv`` (material, method, dx_mm, C_mm, threshold_kpa, probes)
-and ``placement_thresholds.png`` (threshold against dx, a panel per material) into ``-o``.
+Writes ``placement_thresholds.csv`` (material, method, dx_mm, C_mm, threshold_kpa, probes),
+its resolved scenario (``placement_thresholds.csv.scenario.yaml``) and
+``placement_thresholds.png`` (threshold against dx, a panel per material) into ``-o``.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from dexlift.cell.cli.common import BadFlagError, material_method_lists, study_p
 from dexlift.cell.io import write_with
 from dexlift.cell.lift_sim import LiftOptions, simulate_lift
 from dexlift.cell.pressure_study import grid_threshold_kpa
-from dexlift.cell.scenario import Scenario, load_scenario
+from dexlift.cell.scenario import Scenario, load_scenario, save_resolved
 from dexlift.cell.scenario_settings import SEED_RANGE
 from dexlift.cell.study_trials import nominal_path, outcome
 from dexlift.planning.errors import InputError
@@ -136,7 +138,7 @@ def main() -> int:
     args = ap.parse_args()
     try:
         materials, methods, dxs, start = _parse(args)
-        load_scenario(name="study", text=args.scenario_text)  # checked before any work
+        scenario = load_scenario(name="study", text=args.scenario_text)  # checked before work
     except (BadFlagError, InputError) as err:
         print(err, file=sys.stderr)
         return 2
@@ -152,6 +154,7 @@ def main() -> int:
         out = args.output_dir
         write_with(out / "placement_thresholds.csv",
                    partial(table.to_csv, index=False, float_format="%.6g"))
+        save_resolved(scenario, out / "placement_thresholds.csv")
         fig = figure(table)
         write_with(out / "placement_thresholds.png", partial(fig.savefig, dpi=120, format="png"))
         print(f"wrote {out}", file=sys.stderr)

@@ -282,3 +282,13 @@ def test_scenario_fine_link_length_reaches_the_plants_strip() -> None:
     assert np.allclose(spacing[:9], 0.04, atol=1e-9)
     with pytest.raises(InputError, match=r"simulation\.fine_link_m"):
         load_scenario(name="study", text="{simulation: {fine_link_m: 0.05}}")
+    # 20 links cannot hold 20 fine links of 5 mm and a coarse part: refused, not capped
+    with pytest.raises(InputError, match=r"simulation\.fine_link_m.*num_links 20"):
+        load_scenario(name="study", text="{simulation: {fine_link_m: 0.005}}")
+    # the robot cell's strip takes it from the scenario too
+    from dexlift.cell.rig import build_cell_rig
+
+    _, cell_rig = build_cell_rig(DiagramBuilder(), scenario=sc, material=mat, num_links=30,
+                                 carrier=None)
+    ell = cell_rig.strip.lengths_m
+    assert np.allclose(ell[-20:], 0.005) and ell.sum() == pytest.approx(0.5)
