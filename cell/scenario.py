@@ -36,8 +36,8 @@ from dexlift.cell.scenario_settings import (
     PlanningSettings,
     SimulationSettings,
     default_plant_config,
+    validate_fine_links,
 )
-from dexlift.cell.strip import DEFAULT_FINE_LENGTH_M, DEFAULT_FINE_LINK_M
 from dexlift.models import MODELS_DIR
 from dexlift.planning.errors import InputError, parse_yaml
 from dexlift.planning.geometry import (
@@ -104,9 +104,7 @@ class Scenario:
     simulation: SimulationSettings = dc.field(default_factory=SimulationSettings)
     random_seed: int = 0
     plant_config: MultibodyPlantConfig = dc.field(default_factory=default_plant_config)
-    directives: list[str] = dc.field(
-        default_factory=lambda: ["package://dexlift/cell/cell.dmd.yaml"]
-    )
+    directives: list[str] = dc.field(default_factory=lambda: ["package://dexlift/cell/cell.dmd.yaml"])
     air_constants: dict[str, float] = dc.field(default_factory=dict)
     edge_offset_m: float = EDGE_OFFSET_M
     bending_rigidity_scale: float = 1.0
@@ -246,11 +244,6 @@ def _check_range(field: str, value: float, bounds: tuple[float, float], unit: st
         raise InputError(field, f"a value in [{bounds[0]:g}, {bounds[1]:g}]{unit}", value)
 
 
-MIN_COARSE_LINKS = 5
-"""The fewest links over the strip outside its fine part that ``simulation.fine_link_m``
-may leave (the study's 20-link strip has 10 at the default)."""
-
-
 def _validate_strip_estimates(scenario: Scenario, strip: Material) -> None:
     """C and the bending-rigidity scale in their ranges; C + D shorter than the strip."""
     _check_range("scenario edge_offset_m", scenario.edge_offset_m, EDGE_OFFSET_RANGE_M, " m")
@@ -269,22 +262,7 @@ def _validate_settings(scenario: Scenario) -> None:
     for name, (lo, hi, unit) in FIELD_RANGES.items():
         group, field = name.split(".")
         _check_range(f"scenario {name}", getattr(getattr(scenario, group), field), (lo, hi), unit)
-    _validate_fine_links(scenario.simulation.num_links, scenario.simulation.fine_link_m)
-
-
-def _validate_fine_links(num_links: int, fine_link_m: float) -> None:
-    """A fine part finer than the default (``cell.strip.link_lengths``: the last
-    DEFAULT_FINE_LENGTH_M in links of ``fine_link_m``) must leave at least
-    ``MIN_COARSE_LINKS`` coarse links; otherwise link_lengths would cap it and put the rest of
-    the strip into one long link, which is not the finer strip asked for. (At the default,
-    strips of a few links, the fast tests' 10-12, keep link_lengths' capping, as before.)"""
-    n_fine = round(DEFAULT_FINE_LENGTH_M / fine_link_m)
-    if fine_link_m < DEFAULT_FINE_LINK_M and n_fine + MIN_COARSE_LINKS > num_links:
-        least = DEFAULT_FINE_LENGTH_M / (num_links - MIN_COARSE_LINKS)
-        raise InputError("scenario simulation.fine_link_m",
-                         f"at least {least:.4g} m with num_links {num_links} (the "
-                         f"{DEFAULT_FINE_LENGTH_M:g} m fine part and {MIN_COARSE_LINKS} coarse "
-                         f"links), or more links", fine_link_m)
+    validate_fine_links(scenario.simulation.num_links, scenario.simulation.fine_link_m)
 
 
 AIR_CONSTANT_RANGES: dict[str, tuple[float, float, bool]] = {

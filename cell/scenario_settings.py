@@ -10,7 +10,7 @@ import os
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 
-from dexlift.cell.strip import DEFAULT_FINE_LINK_M
+from dexlift.cell.strip import DEFAULT_FINE_LENGTH_M, DEFAULT_FINE_LINK_M
 from dexlift.planning.errors import InputError
 from dexlift.planning.geometry import RATED_SUPPLY_PRESSURE_KPA
 
@@ -188,3 +188,23 @@ def air_kernel_choice(kernel: str | None = None) -> str:
                          f"one of {', '.join(AIR_KERNELS)}", choice,
                          detail=None if kernel is not None else "an environment variable")
     return choice
+
+
+MIN_COARSE_LINKS = 5
+"""The fewest links over the strip outside its fine part that ``simulation.fine_link_m``
+may leave (the study's 20-link strip has 10 at the default)."""
+
+
+def validate_fine_links(num_links: int, fine_link_m: float) -> None:
+    """A fine part finer than the default (``cell.strip.link_lengths``: the last
+    DEFAULT_FINE_LENGTH_M in links of ``fine_link_m``) must leave at least
+    ``MIN_COARSE_LINKS`` coarse links; otherwise link_lengths would cap it and put the rest of
+    the strip into one long link, which is not the finer strip asked for. (At the default,
+    strips of a few links, the fast tests' 10-12, keep link_lengths' capping, as before.)"""
+    n_fine = round(DEFAULT_FINE_LENGTH_M / fine_link_m)
+    if fine_link_m < DEFAULT_FINE_LINK_M and n_fine + MIN_COARSE_LINKS > num_links:
+        least = DEFAULT_FINE_LENGTH_M / (num_links - MIN_COARSE_LINKS)
+        raise InputError("scenario simulation.fine_link_m",
+                         f"at least {least:.4g} m with num_links {num_links} (the "
+                         f"{DEFAULT_FINE_LENGTH_M:g} m fine part and {MIN_COARSE_LINKS} coarse "
+                         f"links), or more links", fine_link_m)
