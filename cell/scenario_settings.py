@@ -203,8 +203,10 @@ def validate_fine_links(num_links: int, fine_link_m: float) -> None:
     strips of a few links, the fast tests' 10-12, keep link_lengths' capping, as before.)"""
     n_fine = round(DEFAULT_FINE_LENGTH_M / fine_link_m)
     if fine_link_m < DEFAULT_FINE_LINK_M and n_fine + MIN_COARSE_LINKS > num_links:
-        least = DEFAULT_FINE_LENGTH_M / (num_links - MIN_COARSE_LINKS)
+        # with MIN_COARSE_LINKS links or fewer no fine part below the default fits
+        least = (min(DEFAULT_FINE_LINK_M, DEFAULT_FINE_LENGTH_M / (num_links - MIN_COARSE_LINKS))
+                 if num_links > MIN_COARSE_LINKS else DEFAULT_FINE_LINK_M)
         raise InputError("scenario simulation.fine_link_m",
-                         f"at least {least:.4g} m with num_links {num_links} (the "
-                         f"{DEFAULT_FINE_LENGTH_M:g} m fine part and {MIN_COARSE_LINKS} coarse "
-                         f"links), or more links", fine_link_m)
+                         f"at least {least:.4g} m with num_links "
+                         f"{num_links} (the {DEFAULT_FINE_LENGTH_M:g} m fine part and "
+                         f"{MIN_COARSE_LINKS} coarse links), or more links", fine_link_m)

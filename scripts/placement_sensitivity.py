@@ -56,12 +56,11 @@ def trial_held(pressure_kpa: float, *, scenario: Scenario, material_number: int,
     return outcome(r)[0]
 
 
-def one_search(job: tuple[int, str, float, float], *, seed: int,
-               scenario_text: str | None = None) -> dict:
-    """The threshold of one (material, method, dx m, start kPa), in the study's scenario with
-    ``scenario_text``'s overrides (loaded, and the shifted path made, once per search)."""
+def one_search(job: tuple[int, str, float, float], *, seed: int, scenario: Scenario) -> dict:
+    """The threshold of one (material, method, dx m, start kPa) in ``scenario`` (the study's,
+    with ``--scenario-text``'s overrides; the shifted path made once per search)."""
     n, method, dx_m, start = job
-    sc = load_scenario(name="study", text=scenario_text)
+    sc = scenario
     path = nominal_path(sc, n, method, dx_m)
     probes: list[float] = []
 
@@ -145,8 +144,7 @@ def main() -> int:
     jobs = [(n, m, dx, start.get((n, m), DEFAULT_START_KPA))
             for n in materials for m in methods for dx in dxs]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        rows = list(pool.map(partial(one_search, seed=args.seed,
-                                     scenario_text=args.scenario_text), jobs))
+        rows = list(pool.map(partial(one_search, seed=args.seed, scenario=scenario), jobs))
     table = pd.DataFrame(rows)
     print(table.pivot_table(index=["material", "dx_mm", "C_mm"], columns="method",
                             values="threshold_kpa").to_string())

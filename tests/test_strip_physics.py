@@ -285,6 +285,8 @@ def test_scenario_fine_link_length_reaches_the_plants_strip() -> None:
     # 20 links cannot hold 20 fine links of 5 mm and a coarse part: refused, not capped
     with pytest.raises(InputError, match=r"simulation\.fine_link_m.*num_links 20"):
         load_scenario(name="study", text="{simulation: {fine_link_m: 0.005}}")
+    with pytest.raises(InputError, match=r"simulation\.fine_link_m.*num_links 5"):
+        load_scenario(name="study", text="{simulation: {num_links: 5, fine_link_m: 0.005}}")
     # the robot cell's strip takes it from the scenario too
     from dexlift.cell.rig import build_cell_rig
 
