@@ -12,21 +12,22 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from dexlift.cell.air_forces import LinkForces, StepForces, same_forces
 from dexlift.cell.air_kernel import KernelGeometry, KernelLaw, air_step
 from dexlift.cell.air_laws import (
     PneumaticConstants,
-    face_weight_table,
+    face_weight_integrals,
     gap_law,
     jet_force_bound_N,
     leak_factor,
     rim_momentum_flux_N,
     supply_flow_m3_per_s,
 )
+from dexlift.cell.face_heights import heights_along_face
 from dexlift.cell.numpy_rules import NUMPY_CABS_MODE, NUMPY_FUSES_CMUL, NUMPY_RULES_EXACT
 from dexlift.cell.strip import Strip
 
@@ -43,50 +44,6 @@ _kernel_trusted = True
 """False once a field's first compiled step differed from the reference in this process (a
 stale numba cache, or numpy loops the probe did not see): every later step runs the
 reference."""
-
-
-def _same_forces(a: StepForces, b: StepForces | None) -> bool:
-    """The same values (a zero's sign aside), NaN where NaN."""
-    if b is None or (a.reaction_S is None) != (b.reaction_S is None):
-        return False
-    eq = np.array_equal
-    return eq(a.total, b.total) and eq(a.gen, b.gen) and (
-        a.reaction_S is None or eq(a.reaction_S, b.reaction_S))
-
-
-class StepForces(NamedTuple):
-    """One step's air forces on K strips of N links."""
-
-    total: NDArray[np.complex128]
-    """Suction + jet + vibration on every link (K, N), complex x + i z in S (N)."""
-    gen: FloatArray
-    """The strips' generalized forces J^T F (K, nq)."""
-    reaction_S: FloatArray | None
-    """The suction's reaction on each gripper, rows [tau; f] (K, 6) in S about the gripper
-    body's origin (N m, N); None if no gripper has suction."""
-
-
-
-def heights_along_face(nodes: NDArray[np.complex128], x_T: NDArray[np.complex128],
-                       z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128],
-                       s_query_m: FloatArray, *, half_thickness_m: float, cap_m: float,
-                       ) -> FloatArray:
-    """The strips' heights h above the grid face (K, M) at the positions ``s_query_m`` (M,)
-    along each face's x_T, from their nodes (K, N + 1; the gripped edge last), clipped to
-    [0, cap_m]; a position the strip does not reach (its gripped edge has slid past it) gets
-    ``cap_m``. Read from the gripped edge towards A, the strip's s is made non-decreasing (a
-    fold back over itself is ignored); a strip behind the face plane (wrapping the rim) is at
-    h = 0 there."""
-    rel = nodes - p_STc[:, None]
-    s_n = np.maximum.accumulate((rel * x_T.conjugate()[:, None]).real[:, ::-1], axis=1)
-    # np.minimum(np.maximum(.)) is np.clip without its Python wrapper (the same values here:
-    # they differ only at -0.0, which x - half_thickness_m > 0 cannot give)
-    h_n = np.minimum(np.maximum((rel * z_T.conjugate()[:, None]).real[:, ::-1]
-                                - half_thickness_m, 0.0), cap_m)
-    out = np.empty((s_n.shape[0], s_query_m.size))
-    for k in range(s_n.shape[0]):
-        out[k] = np.interp(s_query_m, s_n[k], h_n[k], left=cap_m, right=cap_m)
-    return out
 
 
 class AirField:
@@ -125,7 +82,7 @@ class AirField:
     def _init_laws(self, pressure_kpa: float, duration_s: float, seeds: list[int]) -> None:
         """The laws' per-step constants (hoisted out of the step) and the vibration draws."""
         c, s0 = self._c, self._strip
-        self._s_tab, self._G_tab = face_weight_table(c, s0.width_m)
+        self._s_tab, self._W_tab, self._M_tab = face_weight_integrals(c, s0.width_m)
         n_vib = int(np.ceil(duration_s * c.vibration_rate_hz)) + 1
         # (n_vib, K, N): strip k's draws are those of a single lift with its seed
         self._xi = np.stack([np.random.default_rng(sd).standard_normal((n_vib, s0.num_links))
@@ -159,7 +116,8 @@ class AirField:
             jet_spread_tan=c.jet_spread_tan, uncovered_gap_m=c.uncovered_gap_m,
             rim_opening_weight=c.rim_opening_weight, permeance_m_per_sPa=self._permeance,
             jet_scale=self._jet_scale))
-        self._tables = (self._ell, self._half_ell, self._s_tab, self._G_tab, self._s_rim)
+        self._tables = (self._ell, self._half_ell, self._s_tab, self._W_tab, self._M_tab,
+                        self._s_rim)
         self._rules = (self._is_porous, NUMPY_FUSES_CMUL, NUMPY_CABS_MODE)
         self._leak_P = float("nan")
         self._leak_Q = 0.0
@@ -203,23 +161,25 @@ class AirField:
         forces = self.link_forces(e, nodes, centres, x_T, z_T, p_STc, t)
         if forces is None:
             return None
-        suction, jet = forces
+        suction, jet, tau = forces
         f = suction + jet
         # J^T F of each planar chain: the root's (x_S, z_S) take the sum of the forces, the
         # root angle and joint j (about -y_S at node j, positive lifting) the moment of the
-        # forces on links j ... N-1 about node j, sum Im(conj(c - n_j) f).
+        # forces on links j ... N-1 about node j, sum Im(conj(c - n_j) f) + tau (the
+        # suction's moment about each link's centre: it acts at the link's weight centroid).
         F = np.add.accumulate(f[:, ::-1], axis=1)[:, ::-1]
-        M_n = np.add.accumulate((centres.conjugate() * f).imag[:, ::-1], axis=1)[:, ::-1]
+        M_n = np.add.accumulate(((centres.conjugate() * f).imag + tau)[:, ::-1],
+                                axis=1)[:, ::-1]
         gen = np.empty(Q.shape)
         gen[:, 0] = F[:, 0].real
         gen[:, 1] = F[:, 0].imag
         np.subtract(M_n, (nodes[:, :-1].conjugate() * F).imag, out=gen[:, 2:])
-        # The reaction -suction at the link centres (y_S = 0), about each gripper's origin (at
-        # y_S = y_G), in S: rows (K, 6) [tau; f], None where no gripper has suction.
+        # The reaction -suction at the links' weight centroids (y_S = 0), about each gripper's
+        # origin (at y_S = y_G), in S: rows (K, 6) [tau; f], None where no gripper has suction.
         F_G = -suction.sum(axis=1)
         w_S = None
         if F_G.any():
-            m_y = (suction * (centres - p_SG[:, None]).conjugate()).imag.sum(axis=1)
+            m_y = ((suction * (centres - p_SG[:, None]).conjugate()).imag + tau).sum(axis=1)
             ry = -y_SG
             w_S = np.zeros((Q.shape[0], 6))
             w_S[:, 0] = ry * F_G.imag
@@ -227,7 +187,7 @@ class AirField:
             w_S[:, 2] = -ry * F_G.real
             w_S[:, 3] = F_G.real
             w_S[:, 5] = F_G.imag
-        return StepForces(f, gen, w_S)
+        return StepForces(f, gen, w_S, tau)
 
     def step(self, Q: FloatArray, x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
              p_STc: NDArray[np.complex128], p_SG: NDArray[np.complex128], y_SG: FloatArray,
@@ -261,12 +221,12 @@ class AirField:
         law = np.array(KernelLaw(A, g_star, jet_bound, drag, flow))
         c = np.ascontiguousarray
         frames = tuple(c(v, np.complex128) for v in (x_T, z_T, p_STc, p_SG))
-        f, gen, w_S, any_reaction, finite = air_step(
+        f, gen, w_S, tau, any_reaction, finite = air_step(
             c(Q, np.float64), frames, c(y_SG, np.float64), self._xi[k], self._tables,
             self._geo, law, drag * self._i_turbulence, self._rules)
         if not finite:
             return self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t)
-        out = StepForces(f, gen, w_S if any_reaction else None)
+        out = StepForces(f, gen, w_S if any_reaction else None, tau)
         if not self._kernel_checked:
             return self._checked(out, self.step_reference(Q, x_T, z_T, p_STc, p_SG, y_SG, t))
         return out
@@ -276,7 +236,7 @@ class AirField:
         and if they differ a warning and the reference from then on, in this process."""
         global _kernel_trusted
         self._kernel_checked = True
-        if not _same_forces(out, ref):
+        if not same_forces(out, ref):
             _kernel_trusted = False
             warnings.warn("the compiled air step differs from its numpy reference here (a "
                           "stale numba cache? delete cell/__pycache__/air_kernel.*.nb[ic]): "
@@ -286,9 +246,10 @@ class AirField:
     def link_forces(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
                     centres: NDArray[np.complex128], x_T: NDArray[np.complex128],
                     z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128], t: float,
-                    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
-        """The suction, and the jet + vibration, on every link of the K strips, complex x + i z
-        in S (laws 2-9); None while the air is off.
+                    ) -> LinkForces | None:
+        """The suction (and its moment about each link's centre), and the jet + vibration,
+        on every link of the K strips, complex x + i z in S (laws 2-9); None while the air
+        is off.
 
         ``nodes`` (K, N + 1): the strips' centre-line nodes (free end first); ``x_T``, ``z_T``
         (K,): each gripper's classic TCP axes x_T and z_T (out of the face) in S's x-z plane;
@@ -296,8 +257,9 @@ class AirField:
         plant step for the whole batch.
 
         Returns:
-            (the suction (K, N), zero outside the footprints; the jet + vibration (K, N), zero
-            inside them).
+            ``LinkForces``: the suction (K, N), zero on links whose span along x_T misses the
+            footprints, its moment about each link centre (K, N), and the jet + vibration
+            (K, N), zero on links whose centre is over a face.
         """
         P = self.pressure_at(t)
         if P <= 0.0:
@@ -309,13 +271,19 @@ class AirField:
         s = (rel * xTc).real
         z = (rel * zTc).real
         abs_s = np.abs(s)
-        inside = (abs_s < self._Rf) & (z > -self._thickness)
+        # each link's span along x_T: its centre +- half its length projected on x_T
+        along = e.real * x_T.real[:, None] + e.imag * x_T.imag[:, None]
+        reach = np.abs(along) * self._half_ell
+        inside = (s - reach < self._Rf) & (s + reach > -self._Rf) & (z > -self._thickness)
         suction = np.zeros(s.shape, dtype=np.complex128)
+        tau = np.zeros(s.shape)
         if inside.any():
-            suction = self._suction(e, nodes, s, z, inside, x_T, z_T, p_STc, P, A, g_star)
+            suction, tau = self._suction(e, nodes, (s, z, along, reach), inside, x_T, z_T,
+                                         p_STc, P, A, g_star)
         if self._jet_scale <= 0.0:
-            return suction, np.zeros(s.shape, dtype=np.complex128)
-        return suction, self._jet(e, s, z, abs_s, zTc, x_T, t, drag, jet_bound)
+            return LinkForces(suction, np.zeros(s.shape, dtype=np.complex128), tau)
+        return LinkForces(suction, self._jet(e, s, z, abs_s, zTc, x_T, t, drag, jet_bound),
+                          tau)
 
     def _supply_flow(self, P: float) -> float:
         """Law 1's supply flow Q(P) (m^3/s), memoised per pressure."""
@@ -342,24 +310,43 @@ class AirField:
         return self._rim_weight * (np.add.reduce(g_rim, axis=1) / RIM_SAMPLES) + self._standoff
 
     def _suction(self, e: NDArray[np.complex128], nodes: NDArray[np.complex128],
-                 s: FloatArray, z: FloatArray, inside: NDArray[np.bool_],
-                 x_T: NDArray[np.complex128], z_T: NDArray[np.complex128],
-                 p_STc: NDArray[np.complex128], P: float, A: float, g_star: float,
-                 ) -> NDArray[np.complex128]:
-        """Laws 2-5 on the links inside the footprints: F(g) G(s) l_p lambda along -z_T."""
+                 span: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+                 inside: NDArray[np.bool_], x_T: NDArray[np.complex128],
+                 z_T: NDArray[np.complex128], p_STc: NDArray[np.complex128], P: float,
+                 A: float, g_star: float) -> tuple[NDArray[np.complex128], FloatArray]:
+        """Laws 2-5 on the links over the footprints: F(g) w lambda along -z_T, w the face
+        weight over the link's span [s - reach, s + reach] along x_T, at the span's weight
+        centroid (sigma along the link from its centre; g there); and the moment about each
+        link's centre, sigma Im(conj(e) f). ``span``: the links' (s, z) of their centres along
+        x_T and z_T, a = e . x_T and reach = |a| l / 2 (K, N) each."""
+        s, z, along, reach = span
         kk, ii = inside.nonzero()
-        G = np.interp(s[kk, ii], self._s_tab, self._G_tab)
-        g = np.maximum(z[kk, ii] - self._half_t, 0.0) + self._standoff
-        e_i, xT_i = e[kk, ii], x_T[kk]
-        w = np.abs(e_i.real * xT_i.real + e_i.imag * xT_i.imag) * self._ell[ii] * G
+        s_i, r_i = s[kk, ii], reach[kk, ii]
+        lo, hi = s_i - r_i, s_i + r_i
+        w = np.interp(hi, self._s_tab, self._W_tab) - np.interp(lo, self._s_tab, self._W_tab)
+        m1 = np.interp(hi, self._s_tab, self._M_tab) - np.interp(lo, self._s_tab, self._M_tab)
+        # the centroid's offset along x_T, then along the link (a = e . x_T, |a| > 0 where
+        # w > 0), kept on the link against rounding where w is tiny
+        a = along[kk, ii]
+        ok = (w > 0.0) & (a != 0.0)
+        ds = np.divide(m1, w, out=np.zeros(w.shape), where=ok) - s_i
+        sig = np.divide(ds, a, out=np.zeros(w.shape), where=ok)
+        half = self._half_ell[ii]
+        sig = np.minimum(np.maximum(sig, -half), half)
+        e_i, zT_i = e[kk, ii], z_T[kk]
+        b = e_i.real * zT_i.real + e_i.imag * zT_i.imag
+        g = np.maximum(z[kk, ii] + sig * b - self._half_t, 0.0) + self._standoff
         # law 4: each link sees the flow gap max(its own, the strip's mean exit gap)
         g_e = self.mean_exit_gap(nodes, x_T, z_T, p_STc)
         g = np.maximum(g, g_e[kk])
         F = np.zeros(s.shape)
-        F[kk, ii] = w * (A / (g * g)) * (1.0 - g_star / g)
+        F[kk, ii] = np.maximum(w, 0.0) * (A / (g * g)) * (1.0 - g_star / g)
         if self._is_porous:
             F *= self._leak(F.sum(axis=1), P)[:, None]
-        return -F * z_T[:, None]
+        suction = -F * z_T[:, None]
+        tau = np.zeros(s.shape)
+        tau[kk, ii] = sig * (e_i.real * suction[kk, ii].imag - e_i.imag * suction[kk, ii].real)
+        return suction, tau
 
     def _jet(self, e: NDArray[np.complex128], s: FloatArray, z: FloatArray, abs_s: FloatArray,
              zTc: NDArray[np.complex128], x_T: NDArray[np.complex128], t: float, C: float,

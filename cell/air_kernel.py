@@ -124,26 +124,48 @@ def _chain(q: np.ndarray, ell: np.ndarray, thick: float, e: np.ndarray, nodes: n
 
 
 @njit(cache=True)
-def _suction_row(e: np.ndarray, nodes: np.ndarray, s: np.ndarray, z: np.ndarray,
+def _over_face(s: float, reach: float, z: float, Rf: float, thick: float) -> bool:
+    """A link's span along x_T, s +- reach, overlaps the face, its centre not behind it."""
+    return s - reach < Rf and s + reach > -Rf and z > -thick
+
+
+@njit(cache=True)
+def _suction_row(e: np.ndarray, nodes: np.ndarray, span: tuple,
                  axes: tuple[complex, complex, complex], tables: tuple, geo: np.ndarray,
-                 law: np.ndarray, rules: tuple[bool, bool, int], out: np.ndarray) -> None:
-    """Laws 2-5 on one strip's links inside the footprint (``AirField._suction``) into out."""
+                 law: np.ndarray, rules: tuple[bool, bool, int], out: np.ndarray,
+                 tau: np.ndarray) -> None:
+    """Laws 2-5 on one strip's links over the footprint (``AirField._suction``) into out,
+    their moments about the link centres into tau; ``span``: the links' (s, z, a = e . x_T,
+    reach = |a| l / 2)."""
+    s, z, along, reach = span
     xT, zT, pT = axes
-    ell, _, s_tab, G_tab, s_rim = tables
+    _, half_ell, s_tab, W_tab, M_tab, s_rim = tables
     thick, Rf, standoff = geo[THICKNESS], geo[FACE_RADIUS], geo[STANDOFF]
     porous, fused, _ = rules
     half_t = 0.5 * thick
     N = s.shape[0]
+    n_tab = s_tab.shape[0]
     F = np.zeros(N)
+    sig = np.zeros(N)
     g_e = _mean_exit_gap(nodes, xT, zT, pT, s_rim, half_t, geo[UNCOVERED_GAP],
                          geo[RIM_WEIGHT], standoff, fused)
     for j in range(N):
-        if abs(s[j]) < Rf and z[j] > -thick:
-            G = interp(s[j], s_tab, G_tab, G_tab[0], G_tab[G_tab.shape[0] - 1])
-            g = max(z[j] - half_t, 0.0) + standoff
-            w = abs(e[j].real * xT.real + e[j].imag * xT.imag) * ell[j] * G
+        if _over_face(s[j], reach[j], z[j], Rf, thick):
+            lo, hi = s[j] - reach[j], s[j] + reach[j]
+            w = interp(hi, s_tab, W_tab, W_tab[0], W_tab[n_tab - 1]) \
+                - interp(lo, s_tab, W_tab, W_tab[0], W_tab[n_tab - 1])
+            m1 = interp(hi, s_tab, M_tab, M_tab[0], M_tab[n_tab - 1]) \
+                - interp(lo, s_tab, M_tab, M_tab[0], M_tab[n_tab - 1])
+            a = along[j]
+            ok = w > 0.0 and a != 0.0
+            ds = (m1 / w if ok else 0.0) - s[j]
+            sg = ds / a if ok else 0.0
+            sg = min(max(sg, -half_ell[j]), half_ell[j])
+            sig[j] = sg
+            b = e[j].real * zT.real + e[j].imag * zT.imag
+            g = max(z[j] + sg * b - half_t, 0.0) + standoff
             g = max(g, g_e)
-            F[j] = w * (law[A_SCALE] / (g * g)) * (1.0 - law[G_STAR] / g)
+            F[j] = max(w, 0.0) * (law[A_SCALE] / (g * g)) * (1.0 - law[G_STAR] / g)
     if porous:
         F0 = max(pairwise_sum(F), 0.0)
         lam = 2.0 / (1.0 + math.sqrt(1.0 + 4.0 * geo[PERMEANCE] * F0
@@ -152,6 +174,8 @@ def _suction_row(e: np.ndarray, nodes: np.ndarray, s: np.ndarray, z: np.ndarray,
             F[j] = F[j] * lam
     for j in range(N):
         out[j] = cmul(-F[j], 0.0, zT.real, zT.imag, fused)
+        if _over_face(s[j], reach[j], z[j], Rf, thick):
+            tau[j] = sig[j] * (e[j].real * out[j].imag - e[j].imag * out[j].real)
 
 
 @njit(cache=True)
@@ -197,19 +221,20 @@ def _jet_row(e: np.ndarray, s: np.ndarray, z: np.ndarray, axes: tuple[complex, c
 
 
 @njit(cache=True)
-def _generalized_row(f: np.ndarray, nodes: np.ndarray, centres: np.ndarray, fused: bool,
-                     gen: np.ndarray) -> None:
+def _generalized_row(f: np.ndarray, tau: np.ndarray, nodes: np.ndarray, centres: np.ndarray,
+                     fused: bool, gen: np.ndarray) -> None:
     """J^T F of one chain into gen: the root's (x_S, z_S) take the sum of the forces, joint j
-    the moment about node j of the forces on links j ... N-1 (``AirField.step_reference``)."""
+    the moment about node j of the forces on links j ... N-1 and of the suction's moments
+    tau about their centres (``AirField.step_reference``)."""
     N = f.shape[0]
     F_acc = f[N - 1]
     M_acc = cmul(centres[N - 1].real, -centres[N - 1].imag, F_acc.real, F_acc.imag,
-                  fused).imag
+                  fused).imag + tau[N - 1]
     for j in range(N - 1, -1, -1):
         if j < N - 1:
             F_acc = F_acc + f[j]
-            M_acc = M_acc + cmul(centres[j].real, -centres[j].imag, f[j].real, f[j].imag,
-                                  fused).imag
+            M_acc = M_acc + (cmul(centres[j].real, -centres[j].imag, f[j].real, f[j].imag,
+                                  fused).imag + tau[j])
         gen[2 + j] = M_acc - cmul(nodes[j].real, -nodes[j].imag, F_acc.real, F_acc.imag,
                                    fused).imag
     gen[0] = F_acc.real
@@ -217,16 +242,34 @@ def _generalized_row(f: np.ndarray, nodes: np.ndarray, centres: np.ndarray, fuse
 
 
 @njit(cache=True)
-def _reaction_row(suction: np.ndarray, centres: np.ndarray, p_SG: complex,
+def _reaction_row(suction: np.ndarray, tau: np.ndarray, centres: np.ndarray, p_SG: complex,
                   fused: bool) -> tuple[complex, float]:
     """(the suction's reaction force on the gripper, its moment about y_S at the gripper's
-    origin), from one strip's suction."""
+    origin), from one strip's suction and its moments tau about the link centres."""
     tot = pairwise_sum_complex(suction)
     m = np.empty(suction.shape[0])
     for j in range(suction.shape[0]):
         r = centres[j] - p_SG
-        m[j] = cmul(suction[j].real, suction[j].imag, r.real, -r.imag, fused).imag
+        m[j] = cmul(suction[j].real, suction[j].imag, r.real, -r.imag, fused).imag + tau[j]
     return complex(-tot.real, -tot.imag), pairwise_sum(m)
+
+
+@njit(cache=True)
+def _spans(centres: np.ndarray, e: np.ndarray, axes: tuple[complex, complex, complex],
+           half_ell: np.ndarray, span: tuple, Rf: float, thick: float, fused: bool) -> bool:
+    """Each link's centre along x_T and z_T, a = e . x_T and its reach |a| l / 2 along x_T
+    into ``span`` (s, z, along, reach); whether any link is over the face."""
+    s, z, along, reach = span
+    xT, zT, pT = axes
+    any_inside = False
+    for j in range(centres.shape[0]):
+        rel = centres[j] - pT
+        s[j] = cmul(rel.real, rel.imag, xT.real, -xT.imag, fused).real
+        z[j] = cmul(rel.real, rel.imag, zT.real, -zT.imag, fused).real
+        along[j] = e[j].real * xT.real + e[j].imag * xT.imag
+        reach[j] = abs(along[j]) * half_ell[j]
+        any_inside = any_inside or _over_face(s[j], reach[j], z[j], Rf, thick)
+    return any_inside
 
 
 @njit(cache=True)
@@ -248,7 +291,7 @@ def _finite(Q: np.ndarray, frames: tuple, y_SG: np.ndarray) -> bool:
 def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tables: tuple,
              geo: np.ndarray, law: np.ndarray, turbulence: complex,
              rules: tuple[bool, bool, int],
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, bool]:
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool, bool]:
     """One step's air forces of K strips (``AirField.step_reference``'s, bit for bit), if
     the state is finite.
 
@@ -258,8 +301,8 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
             and origin, and its body's origin, in S's x-z plane.
         y_SG: each gripper body origin's y_S (K,).
         xi: this step's vibration draws (K, N).
-        tables: (link lengths, their halves, the face weight table's s and G, law 4's rim
-            positions), 1-D arrays.
+        tables: (link lengths, their halves, the face weight integrals' s, W and M, law 4's
+            rim positions), 1-D arrays.
         geo: the field's constants (``KernelGeometry``'s fields, an array).
         law: laws 2 and 6 and the supply flow at this moment (``KernelLaw``'s, an array).
         turbulence: C x i x turbulence intensity (the reference's Python complex).
@@ -267,9 +310,10 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
 
     Returns:
         (the total link forces f (K, N) complex, the generalized forces (K, nq), the reaction
-        rows [tau; f] in S (K, 6), whether any gripper has a reaction, whether the state is
-        finite: if not, nothing is computed, and the caller runs the reference, whose NaN
-        and inf propagate as numpy's do).
+        rows [tau; f] in S (K, 6), the suction's moments about the link centres (K, N),
+        whether any gripper has a reaction, whether the state is finite: if not, nothing is
+        computed, and the caller runs the reference, whose NaN and inf propagate as numpy's
+        do).
     """
     x_T, z_T, p_STc, p_SG = frames
     K, nq = Q.shape
@@ -279,35 +323,38 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
     f = np.zeros((K, N), dtype=np.complex128)
     gen = np.empty((K, nq))
     w_S = np.zeros((K, 6))
+    moments = np.zeros((K, N))
     if not _finite(Q, frames, y_SG):
-        return f, gen, w_S, False, False
+        return f, gen, w_S, moments, False, False
     e = np.empty(N, dtype=np.complex128)
     nodes = np.empty(N + 1, dtype=np.complex128)
     centres = np.empty(N, dtype=np.complex128)
     suction = np.zeros(N, dtype=np.complex128)
+    tau = np.zeros(N)
     jet = np.zeros(N, dtype=np.complex128)
     s = np.empty(N)
     z = np.empty(N)
+    along = np.empty(N)
+    reach = np.empty(N)
+    half_ell = tables[1]
     any_reaction = False
     for k in range(K):
         _chain(Q[k], tables[0], thick, e, nodes, centres)
         axes = (x_T[k], z_T[k], p_STc[k])
-        any_inside = False
-        for j in range(N):
-            rel = centres[j] - p_STc[k]
-            s[j] = cmul(rel.real, rel.imag, x_T[k].real, -x_T[k].imag, fused).real
-            z[j] = cmul(rel.real, rel.imag, z_T[k].real, -z_T[k].imag, fused).real
-            any_inside = any_inside or (abs(s[j]) < Rf and z[j] > -thick)
+        any_inside = _spans(centres, e, axes, half_ell, (s, z, along, reach), Rf, thick, fused)
         suction[:] = 0.0
+        tau[:] = 0.0
         if any_inside:
-            _suction_row(e, nodes, s, z, axes, tables, geo, law, rules, suction)
+            _suction_row(e, nodes, (s, z, along, reach), axes, tables, geo, law, rules,
+                         suction, tau)
         jet[:] = 0.0
         if geo[JET_SCALE] > 0.0:
             _jet_row(e, s, z, axes, xi[k], tables, geo, law, turbulence, rules, jet)
         for j in range(N):
             f[k, j] = suction[j] + jet[j]
-        _generalized_row(f[k], nodes, centres, fused, gen[k])
-        F_G, m_y = _reaction_row(suction, centres, p_SG[k], fused)
+            moments[k, j] = tau[j]
+        _generalized_row(f[k], tau, nodes, centres, fused, gen[k])
+        F_G, m_y = _reaction_row(suction, tau, centres, p_SG[k], fused)
         any_reaction = any_reaction or F_G.real != 0.0 or F_G.imag != 0.0
         ry = -y_SG[k]
         w_S[k, 0] = ry * F_G.imag
@@ -315,4 +362,4 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
         w_S[k, 2] = -ry * F_G.real
         w_S[k, 3] = F_G.real
         w_S[k, 5] = F_G.imag
-    return f, gen, w_S, any_reaction, True
+    return f, gen, w_S, moments, any_reaction, True

@@ -39,11 +39,16 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    law 2 integrates; inside r0 the nozzle's jet meets the sheet (the supply's region) and
    carries none.
    Integrated across the strip's width it gives a weight G(s) along the face axis x_T
-   (normalised: its integral over the whole face is 1); a link whose centre is at s (|s| < R)
-   and whose length projects to l_p on x_T receives F(g) G(s) l_p lambda along -z_T, at its
-   centre, with g its flow gap after law 4 and lambda law 5's factor. The reaction (the same
-   force, reversed) acts on the gripper body, so the sensor sees the suction only through the
-   strip's weight and contact, as on the real device.
+   (normalised: its integral over the whole face is 1). A link whose projection on x_T spans
+   [s_lo, s_hi] (overlapping the face) receives F(g) w lambda along -z_T, w the integral of G
+   over that span (``face_weight_integrals``), applied at the span's weight centroid (so the
+   suction's moment on the link is the distributed load's), with g the flow gap at that point
+   after law 4 and lambda law 5's factor: the total weight of a strip covering the face is
+   the face's whatever its nodes' placement (a link's centre sample of G, the form before,
+   gave a strip of 10 mm links covering the face 0.83 ... 1.40 x the face's weight as it
+   shifted by 0 ... 9 mm, and the grasp threshold swings of 45 kPa: docs/node_spacing/).
+   The reaction (the same force, reversed) acts on the gripper body, so the sensor sees the
+   suction only through the strip's weight and contact, as on the real device.
 4. Depressurisation: with the nozzle fixing Q and one core pressure, the flow leaves each rim
    sector in proportion to its exit gap, so the suction over the face is that of a parallel
    sheet at the strip's MEAN exit gap around the rim, g_e = g_s + beta (1 / 2 pi)
@@ -162,31 +167,28 @@ class Calibration:
 
 
 CALIBRATION = Calibration(
-    flow_scale=1.9921495888066776, rim_opening_weight=0.24609375,
+    flow_scale=1.7574211607440378, rim_opening_weight=0.0703125,
     flow_trials=((8, True), (1, False), (2.8284, True), (1.6818, False), (2.181, True),
-                (1.9152, False), (2.0438, False), (2.1113, True), (2.0773, True), (2.5966, True),
-                (1.6618, False), (2.0773, True), (1.858, False), (1.9646, False), (2.0201, True),
-                (1.9921, True), (2.4902, True), (1.5937, False), (1.9921, True), (1.7818, False),
-                (1.8841, False), (1.9374, False), (1.9646, False)),
-    rim_trials=((1, False), (0, True), (0.5, False), (0.25, True), (0.375, False),
-                (0.3125, False), (0.28125, True), (0.296875, True), (0.304688, False),
-                (0.300781, True), (1, False), (0, True), (0.5, False), (0.25, False),
-                (0.125, True), (0.1875, True), (0.21875, True), (0.234375, True),
-                (0.242188, True), (0.246094, True), (1, False), (0, True), (0.5, False),
-                (0.25, False), (0.125, True), (0.1875, True), (0.21875, True), (0.234375, True),
-                (0.242188, True), (0.246094, True)))
+                (1.9152, True), (1.7947, False), (1.854, False), (1.8843, True), (2.3554, True),
+                (1.5075, False), (1.8843, True), (1.6854, False), (1.7821, True), (1.7331, False),
+                (1.7574, True), (2.1968, True), (1.4059, False), (1.7574, True), (1.5719, False),
+                (1.6621, False), (1.7091, False), (1.7331, False)),
+    rim_trials=((1, False), (0, True), (0.5, False), (0.25, False), (0.125, False), (0.0625, True),
+                (0.09375, True), (0.109375, True), (0.117188, False), (0.113281, False),
+                (1, False), (0, True), (0.5, False), (0.25, False), (0.125, False), (0.0625, True),
+                (0.09375, False), (0.078125, False), (0.070312, True), (0.074219, False),
+                (1, False), (0, True), (0.5, False), (0.25, False), (0.125, False), (0.0625, True),
+                (0.09375, False), (0.078125, False), (0.070312, True), (0.074219, False)))
 """The ONE place of the calibrated constants: the result of ``dexlift calibrate``
 (``cell.calibration.calibrate()``: the ``study`` scenario, kappa to 2 % in [1, 8] with beta = 1,
-then beta to 0.005 in [0, 1], then both refitted in turn: kappa 2.077 -> 1.992 -> 1.992, beta
-0.301 -> 0.246 -> 0.246; about 7 min), with its trials (value, lifted): method D lifts
-material 2 at 105 kPa from kappa = 1.99 on (Q = 68 L/min at 20 C), method A lifts it at
-125 kPa up to beta = 0.246 (and, there, fails at 120 kPa in the lift: at beta's former
-resolution, 0.02, the fit stopped at 0.234, where A already lifted at 120). Refitted in
-session 10 for the grip's stiction (``cell.grip_stiction``, on by default): kappa's trials are
-the same as without it (D fails its calibration point in the grasp, the end drawn up across
-the gap), beta rose to 0.246 from 0.203
-(the model without stiction, ``simulation.grip_stiction: false``, whose constants were kappa
-1.99215 and beta 0.203125). Stored as found, unrounded."""
+then beta to 0.005 in [0, 1], then both refitted in turn: kappa 1.884 -> 1.757 -> 1.757, beta
+0.109 -> 0.070 -> 0.070; 4.2 min in session 15), with its trials (value, lifted): method D
+lifts material 2 at 105 kPa from kappa = 1.757 on (Q = 60 L/min at 20 C), method A lifts it at
+125 kPa up to beta = 0.070 (and, there, fails at 120 kPa in the lift; D fails at 100 in the
+grasp: ``tests/test_calibration.py``). Refitted in session 15 for law 3 integrated over each
+link's span (before, sampled at the link centres: kappa 1.992, beta 0.246, with the grip's
+stiction; 1.992 and 0.203 without it, ``simulation.grip_stiction: false``, a pair for the
+centre-sampled law, not refitted since). Stored as found, unrounded."""
 
 
 def calibrated_constants(**estimates: float) -> PneumaticConstants:
@@ -303,11 +305,28 @@ def face_weight_table(c: PneumaticConstants, width_m: float, n: int = 401,
     return np.asarray(s, dtype=np.float64), np.maximum(G / total, 0.0)
 
 
+def face_weight_integrals(c: PneumaticConstants, width_m: float, n: int = 401,
+                          ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Law 3's weight integrated along x_T: (s on ``face_weight_table``'s grid, the weight
+    W(s) = integral of G from -R to s (dimensionless: 0 at -R, at most 1 at R), its first
+    moment M(s) = integral of s' G(s') from -R to s (m)), both by the trapezoidal rule on the
+    grid (exact for G linear between knots). A link spanning [s_lo, s_hi] along x_T receives
+    the weight W(s_hi) - W(s_lo), centred at s = (M(s_hi) - M(s_lo)) / that weight, wherever
+    its nodes fall."""
+    s, G = face_weight_table(c, width_m, n)
+    ds = np.diff(s)
+    W = np.concatenate([[0.0], np.cumsum(0.5 * (G[1:] + G[:-1]) * ds)])
+    sG = s * G
+    M = np.concatenate([[0.0], np.cumsum(0.5 * (sG[1:] + sG[:-1]) * ds)])
+    return s, np.asarray(W, dtype=np.float64), np.asarray(M, dtype=np.float64)
+
+
 __all__ = [
     "CALIBRATION",
     "Calibration",
     "PneumaticConstants",
     "calibrated_constants",
+    "face_weight_integrals",
     "face_weight_table",
     "flow_gap_force_N",
     "gap_law",

@@ -22,7 +22,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import RigidBody
 from pydrake.systems.framework import Context
 
-from dexlift.cell.air_field import heights_along_face
+from dexlift.cell.face_heights import heights_along_face
 from dexlift.cell.schedule import TcpSchedule
 from dexlift.cell.strip import Strip
 

@@ -137,6 +137,7 @@ class PneumaticGripper(LeafSystem):
                 raise ValueError("the strips of a batch must lie with the same orientation")
         self._ex = self._R_WS[:, 0].copy()
         self._ez = self._R_WS[:, 2].copy()
+        self._ey = self._R_WS[:, 1].copy()
         R_GTc = X_GTc.rotation().matrix()
         self._R_SW = self._R_WS.T.copy()
         self._p_SW = np.array([st.X_WS.inverse().translation() for st in strips])  # (K, 3)
@@ -221,7 +222,7 @@ class PneumaticGripper(LeafSystem):
             value.set_value(_NO_FORCES)
             return
         reaction = None if forces.reaction_S is None else forces.reaction_S @ self._R_WS6.T
-        value.set_value(_AirForces(forces.total, forces.gen, reaction))
+        value.set_value(_AirForces(forces.total, forces.gen, reaction, forces.moment))
 
     def _calc_generalized(self, context: Context, output: BasicVector) -> None:
         air = cast(_AirForces, self._cache.Eval(context))
@@ -252,27 +253,32 @@ class PneumaticGripper(LeafSystem):
             return
         flat = air.total.ravel()
         total = np.column_stack((flat.real, flat.imag))
-        active = np.flatnonzero(np.abs(total).sum(axis=1) > 0.0)
+        moment = np.zeros(flat.shape) if air.moment is None else air.moment.ravel()
+        active = np.flatnonzero((np.abs(total).sum(axis=1) > 0.0) | (moment != 0.0))
         f_W = total[active, 0:1] * self._ex + total[active, 1:2] * self._ez
+        # the suction's moment about each link centre is about -y_S
+        tau_W = -moment[active, None] * self._ey
         forces = []
         for k, i in enumerate(active):
             ef = self._templates[i]
-            ef.F_Bq_W = SpatialForce(_ZERO3, f_W[k])
+            ef.F_Bq_W = SpatialForce(tau_W[k], f_W[k])
             forces.append(ef)
         output.set_value(forces + self._gripper_forces(air.reaction))
 
 
 class _AirForces(NamedTuple):
     """The cached air forces: per strip and link (K, N), complex x + i z in S (None: air off),
-    the strips' generalized forces (K, nq; instance order) and the grippers' reaction wrenches
-    in W [tau; f] about their origins (K, 6; None: no suction)."""
+    the strips' generalized forces (K, nq; instance order), the grippers' reaction wrenches
+    in W [tau; f] about their origins (K, 6; None: no suction) and the suction's moments about
+    the link centres, about -y_S (K, N)."""
 
     total: NDArray[np.complex128] | None
     gen: FloatArray | None
     reaction: FloatArray | None
+    moment: FloatArray | None
 
 
-_NO_FORCES = _AirForces(None, None, None)
+_NO_FORCES = _AirForces(None, None, None, None)
 
 
 def _batch(strip: Strip | Sequence[Strip], gripper_body: RigidBody | Sequence[RigidBody],
@@ -289,8 +295,6 @@ def _batch(strip: Strip | Sequence[Strip], gripper_body: RigidBody | Sequence[Ri
             raise ValueError("the strips of a batch must have the same links and thickness")
     return strips, bodies, seeds
 
-
-_ZERO3 = np.zeros(3)
 
 
 __all__ = ["PneumaticConstants", "PneumaticGripper", "calibrated_constants"]

@@ -31,7 +31,7 @@ def kernel_calls(monkeypatch) -> list[bool]:
 
     def counted(*args):
         out = kernel(*args)
-        calls.append(bool(out[4]))
+        calls.append(bool(out[5]))
         return out
 
     monkeypatch.setattr(air_field, "air_step", counted)
@@ -82,6 +82,7 @@ def _same(a, b) -> None:
         return
     np.testing.assert_array_equal(a.total, b.total)
     np.testing.assert_array_equal(a.gen, b.gen)
+    np.testing.assert_array_equal(a.moment, b.moment)
     assert (a.reaction_S is None) == (b.reaction_S is None)
     if a.reaction_S is not None:
         np.testing.assert_array_equal(a.reaction_S, b.reaction_S)
@@ -177,8 +178,8 @@ def test_the_reference_runs_where_the_rules_or_the_first_check_fail(monkeypatch,
     kernel = air_field.air_step
 
     def off_by_one_ulp(*args):
-        f, gen, w_S, any_reaction, finite = kernel(*args)
-        return f, np.nextafter(gen, np.inf), w_S, any_reaction, finite
+        f, gen, w_S, moments, any_reaction, finite = kernel(*args)
+        return f, np.nextafter(gen, np.inf), w_S, moments, any_reaction, finite
 
     monkeypatch.setattr(air_field, "air_step", off_by_one_ulp)
     field = _field(20, 2, porous=False, redirect=False)

@@ -134,10 +134,75 @@ def _suction_total(c: PneumaticConstants, **shape: float) -> float:
     return float(np.abs(out[0].sum()))
 
 
+def _flat_at(strip: _Flat, *, edge_s: float, h_m: float) -> tuple[np.ndarray, ...]:
+    """Tangents, nodes (free end first) and centres of a strip parallel to a face pointing
+    down (x_T = +x, z_T = -z, the face at z = 0), h below it, from its gripped edge at
+    s = edge_s towards +s."""
+    z_c = -h_m - 0.5 * strip.thickness_m
+    pts = edge_s + np.concatenate([[0.0], np.cumsum(strip.lengths_m)]) + 1j * z_c
+    nodes = pts[::-1][None, :]
+    d = np.diff(nodes, axis=1)
+    return d / np.abs(d), nodes, nodes[:, :-1] + 0.5 * d
+
+
+def _face_share(c: PneumaticConstants, s_from: float, moment: int) -> float:
+    """The integral of s^moment x law 3's pressure (1/r^2 - 1/R^2 on the annulus r0 ... R)
+    over the part of the face where s > s_from, over its integral on the whole face, for a
+    strip at least as wide as the face: over the angle in closed form (the arc where
+    r cos phi > s_from), over r with scipy's quad (an oracle independent of the field's
+    tables)."""
+    R, r0 = c.face_radius_m, c.inner_radius_m
+
+    def ring(r: float) -> float:
+        u = float(np.clip(s_from / r, -1.0, 1.0))
+        arc = 2.0 * np.arccos(u) if moment == 0 else 2.0 * r * np.sqrt(1.0 - u * u)
+        return (1.0 / r**2 - 1.0 / R**2) * r * arc
+
+    kink = [abs(s_from)] if r0 < abs(s_from) < R else None
+    part = quad(ring, r0, R, points=kink, epsabs=0.0, epsrel=1e-10, limit=200)[0]
+    full = quad(lambda r: (1.0 / r**2 - 1.0 / R**2) * r * 2.0 * np.pi, r0, R,
+                epsrel=1e-12)[0]
+    return part / full
+
+
+def test_suction_on_a_parallel_strip_is_the_face_integral_wherever_its_nodes_fall():
+    """Law 3 over each link's span: a strip of 10 mm links parallel to the face 4 mm off it
+    gets, in total, the gap law F(h) x the share of the face it covers, and the moment of the
+    face's pressure distribution about the face's centre, however its nodes fall against the
+    face (the strip shifted 0 ... 9 mm; the oracle: the pressure integrated over the face
+    with scipy: the whole face's weight to 1e-9, a part to 0.5 %). A link's centre sample of
+    the weight, the form before, gave totals from 0.83 to 1.40 x F(h) across these
+    placements."""
+    strip = _Flat(n=12, ell=10e-3)  # 50 mm wide: it spans the face
+    assert strip.width_m >= 2.0 * C.face_radius_m
+    h, P = 4e-3, 105.0
+    F_h = float(suction_force_N(h, P, C))
+    field = _field(strip, C)
+    axes = (np.array([1.0 + 0j]), np.array([-1j]), np.array([0j]))
+    R = C.face_radius_m
+    cases = [(-R - 0.03 + dx, 1.0, 0.0) for dx in np.arange(0.0, 10e-3, 1e-3)]
+    for edge in (-0.6 * R, 0.1 * R, 0.7 * R):  # the gripped edge over the face
+        cases.append((edge, _face_share(C, edge, 0),
+                      _face_share(C, edge, 1)))
+    for edge, share, first_moment in cases:
+        e, nodes, centres = _flat_at(strip, edge_s=edge, h_m=h)
+        out = field.link_forces(e, nodes, centres, *axes, 0.5)
+        assert out is not None
+        total = out.suction.sum()
+        assert total.real == pytest.approx(0.0, abs=1e-15)
+        # pulled up, towards the face: the whole face's weight exactly wherever the nodes
+        # fall; a part of it to the law-3 table's accuracy (its 0.125 mm knots)
+        assert total.imag == pytest.approx(F_h * share, rel=1e-9 if share == 1.0 else 5e-3)
+        # the moment about the face centre, about -y_S: Im(conj(c) f) + each link's own
+        moment = float(((centres.conjugate() * out.suction).imag + out.suction_moment).sum())
+        assert moment == pytest.approx(F_h * first_moment, rel=5e-3, abs=1e-4 * F_h * R)
+
+
 def test_depressurisation_peel_and_slide():
     """A flat strip covering the face gets the local-gap law whatever the rim weight; a peel
-    at A, or the gripped edge slid past the far rim, loses suction over the whole face, more
-    with the whole rim opening (beta = 1) than with the calibrated share, none at beta = 0."""
+    at A, or the gripped edge slid inside the far rim, loses suction over the whole face, more
+    with the whole rim opening (beta = 1: a slide 10 mm in loses over a quarter) than with the
+    calibrated share, none at beta = 0."""
     R = C.face_radius_m
     full, local, none = (C, PneumaticConstants(**{**C.__dict__, "rim_opening_weight": 1.0}),
                          PneumaticConstants(**{**C.__dict__, "rim_opening_weight": 0.0}))
@@ -149,9 +214,11 @@ def test_depressurisation_peel_and_slide():
     peel = {c.rim_opening_weight: _suction_total(c, edge_s=-R - 5e-3, peel_deg=20.0,
                                                  peel_from=0.015) for c in (full, local, none)}
     assert peel[0.0] > peel[C.rim_opening_weight] > peel[1.0]
-    slid = _suction_total(C, edge_s=-R + 10e-3)  # the gripped edge 10 mm inside the far rim
-    slid_local = _suction_total(none, edge_s=-R + 10e-3)
-    assert slid < 0.75 * slid_local
+    # the gripped edge 10 mm inside the far rim: less suction the more of the opening counts
+    slid = {c.rim_opening_weight: _suction_total(c, edge_s=-R + 10e-3)
+            for c in (full, local, none)}
+    assert slid[1.0] < 0.75 * slid[0.0]
+    assert slid[0.0] > slid[C.rim_opening_weight] > slid[1.0]
 
 
 def test_jet_load_never_exceeds_the_momentum_the_jet_carries():

@@ -32,7 +32,7 @@ LAYERS: list[tuple[str, list[str]]] = [
         "dexlift.cell.scenario",
         "dexlift.cell.station", "dexlift.cell.strip", "dexlift.cell.ft_sensor",
         "dexlift.cell.air_laws", "dexlift.cell.numpy_rules", "dexlift.cell.air_kernel",
-        "dexlift.cell.air_field",
+        "dexlift.cell.air_forces", "dexlift.cell.face_heights", "dexlift.cell.air_field",
         "dexlift.cell.pneumatic",
         "dexlift.cell.ik", "dexlift.cell.lift_paths", "dexlift.cell.air_use",
         "dexlift.cell.flutter_beam", "dexlift.cell.flutter",

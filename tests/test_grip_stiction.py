@@ -1,6 +1,6 @@
 """The strip's stiction on the grid (``cell.grip_stiction``) against Newton and against the
-creep it removes: the study's planar lift of material 3 with method D at 150 kPa, trial 8's
-placement (a T2 lift held by friction on the grid alone, f = 0.35)."""
+creep it removes: the study's planar lift of material 3 with method D at 180 kPa (15 kPa above
+its P_min), trial 8's placement (a T2 lift held by friction on the grid alone, f = 0.35)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from dexlift.cell.scenario import load_scenario
 from dexlift.cell.study_trials import nominal_path, placement_noise
 from dexlift.planning.errors import InputError
 
-MATERIAL, METHOD, PRESSURE_KPA, SEED = 3, "D", 150.0, 8
+MATERIAL, METHOD, PRESSURE_KPA, SEED = 3, "D", 180.0, 8
 G_M_PER_S2 = 9.81
 
 

@@ -490,7 +490,7 @@ def test_placement_noise_scales_with_the_scenario():
 
 
 def test_a_lost_copy_is_parked_with_the_verdict_it_would_get():
-    """Material 2, method A at 115 kPa, four copies (12 links): three lose the strip in the
+    """Material 2, method A at 120 kPa, four copies (12 links): three lose the strip in the
     lift, one holds. With the lost strips parked (the default) every copy's verdict (held,
     grasped, t_drop_s, lost_in) is the one it gets when every strip runs to the end; the first
     parked copy's samples before its parking are those of the unparked run (until then the two
@@ -504,7 +504,7 @@ def test_a_lost_copy_is_parked_with_the_verdict_it_would_get():
                                                            grasp_s=0.8)
     seeds = [1, 2, 3, 4]
     paths = [nominal_path(scenario, 2, "A", placement_noise(scenario, s)[0]) for s in seeds]
-    common = dict(material=material(2), method="A", pressure_kpa=115.0, scenario=scenario,
+    common = dict(material=material(2), method="A", pressure_kpa=120.0, scenario=scenario,
                   seeds=seeds, paths=paths)
     parked = simulate_lift_batch(**common)
     kept = simulate_lift_batch(park_lost=False, **common)
