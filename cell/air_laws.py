@@ -86,7 +86,7 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    solves the linear stability of the strip in the wall jet of law 6 where the jet runs along
    it (the overhang, the hanging strip; the jet's turning is a follower load, with the jet's
    inertia and the strip's bending damping): with these constants every margin at the study's
-   P_min is above 1 (7.1 at the least; 3.5 with h_e halved), so no flutter modulates the gap.
+   P_min is above 1 (9.1 at the least; 4.5 with h_e halved), so no flutter modulates the gap.
    G1's random jet load (law 8) still moves the strip where it leaves the face; where the
    strip is peeled open at the rim this modulates the exit gap, and law 4 turns that into
    suction lost over the whole face; a strip sealed at the rim (T2) does not open. G2 keeps

@@ -10,7 +10,9 @@ grid at which that planar trial of the pressure study (the ``study`` scenario, t
 placement noise and vibration seed) holds the strip, by ``grid_threshold_kpa`` from
 ``--start`` (monotone in the pressure, as the study's bisect assumes). With the stiction off
 the scenario is the model before it (``simulation.grip_stiction: false`` with its calibration,
-``air_constants: {rim_opening_weight: 0.203125}``). A threshold that moves with the step is
+``air_constants: {rim_opening_weight: 0.203125}``; that beta was fitted with law 3 sampled at
+the link centres and kappa 1.992, and is not refitted for the integrated law 3 and this
+kappa, so the stiction-off rows are a comparison, not a calibrated model). A threshold that moves with the step is
 not converged; the grip's creep, which the stiction removes, is proportional to the step
 (docs/results.md, stiction on the grid).
 """
@@ -34,7 +36,8 @@ from dexlift.cell.scenario_settings import MAX_TIME_STEP_S, SEED_RANGE
 from dexlift.cell.study_trials import planar_trial
 
 BETA_WITHOUT_STICTION = 0.203125
-"""The rim-opening weight the calibration gave the model without the grip's stiction."""
+"""The rim-opening weight the calibration gave the model without the grip's stiction (with law
+3 sampled at the link centres; not refitted since)."""
 
 
 def trial_scenario(*, time_step_s: float, stiction: bool) -> Scenario:
