@@ -12,9 +12,9 @@ placement noise and vibration seed) holds the strip, by ``grid_threshold_kpa`` f
 the scenario is the model before it (``simulation.grip_stiction: false`` with its calibration,
 ``air_constants: {rim_opening_weight: 0.203125}``; that beta was fitted with law 3 sampled at
 the link centres and kappa 1.992, and is not refitted for the integrated law 3 and this
-kappa, so the stiction-off rows are a comparison, not a calibrated model). A threshold that moves with the step is
-not converged; the grip's creep, which the stiction removes, is proportional to the step
-(docs/results.md, stiction on the grid).
+kappa, so the stiction-off rows are a comparison, not a calibrated model). A threshold that
+moves with the step is not converged; the grip's creep, which the stiction removes, is
+proportional to the step (docs/results.md, stiction on the grid).
 """
 
 from __future__ import annotations
