@@ -310,9 +310,13 @@ def face_weight_integrals(c: PneumaticConstants, width_m: float, n: int = 401,
     """Law 3's weight integrated along x_T: (s on ``face_weight_table``'s grid, the weight
     W(s) = integral of G from -R to s (dimensionless: 0 at -R, at most 1 at R), its first
     moment M(s) = integral of s' G(s') from -R to s (m)), both by the trapezoidal rule on the
-    grid (exact for G linear between knots). A link spanning [s_lo, s_hi] along x_T receives
-    the weight W(s_hi) - W(s_lo), centred at s = (M(s_hi) - M(s_lo)) / that weight, wherever
-    its nodes fall."""
+    grid's knots (0.125 mm apart on the 50 mm face) and read between them linearly. A link
+    spanning [s_lo, s_hi] along x_T receives the weight W(s_hi) - W(s_lo), centred at
+    s = (M(s_hi) - M(s_lo)) / that weight, wherever its nodes fall. Within one knot interval
+    the linear reading puts the centroid at the interval's own, so for a link nearly end-on to
+    the face (a span of a few knot intervals: |e . x_T| below about 0.05 for a 10 mm link) the
+    centroid, and the gap read there, can be off by up to the link's half length; its suction,
+    proportional to its span, is then micro-newtons (a known limitation, not corrected)."""
     s, G = face_weight_table(c, width_m, n)
     ds = np.diff(s)
     W = np.concatenate([[0.0], np.cumsum(0.5 * (G[1:] + G[:-1]) * ds)])
