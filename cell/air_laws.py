@@ -27,7 +27,7 @@ what could and could not be read of the literature: docs/design/issue-13-researc
    with F = 0 at the levitation gap g* = V / A, a stable region g* < g < 1.5 g*, the peak at
    1.5 g* and the decaying tail ~ 1/g^2: the shape Li & Kagawa (2014) and the ASME 2019 work
    describe (repulsion ~ 1/h^3 at small gaps, a stable equilibrium, a peak, an unstable tail).
-   No constant beyond the nozzle and face geometry: g* = 0.15 mm and the peak 0.22 mm at the
+   No constant beyond the nozzle and face geometry: g* = 0.17 mm and the peak 0.25 mm at the
    calibrated flow (105 kPa), inside the 0.1-0.3 mm commercial grippers are quoted at. The
    anti-vibration grid holds the material ``grid_standoff_m`` (g_s) off the flow channel, so
    the flow gap is g = h + g_s with h the gap from the strip's surface to the grid face; a
