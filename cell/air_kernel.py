@@ -172,10 +172,9 @@ def _suction_row(e: np.ndarray, nodes: np.ndarray, span: tuple,
                                       / law[FLOW]))
         for j in range(N):
             F[j] = F[j] * lam
-    for j in range(N):
+    for j in range(N):  # sig is 0 off the face, where out is a zero too
         out[j] = cmul(-F[j], 0.0, zT.real, zT.imag, fused)
-        if _over_face(s[j], reach[j], z[j], Rf, thick):
-            tau[j] = sig[j] * (e[j].real * out[j].imag - e[j].imag * out[j].real)
+        tau[j] = sig[j] * (e[j].real * out[j].imag - e[j].imag * out[j].real)
 
 
 @njit(cache=True)
@@ -330,7 +329,6 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
     nodes = np.empty(N + 1, dtype=np.complex128)
     centres = np.empty(N, dtype=np.complex128)
     suction = np.zeros(N, dtype=np.complex128)
-    tau = np.zeros(N)
     jet = np.zeros(N, dtype=np.complex128)
     s = np.empty(N)
     z = np.empty(N)
@@ -343,7 +341,7 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
         axes = (x_T[k], z_T[k], p_STc[k])
         any_inside = _spans(centres, e, axes, half_ell, (s, z, along, reach), Rf, thick, fused)
         suction[:] = 0.0
-        tau[:] = 0.0
+        tau = moments[k]  # zero until the suction writes it
         if any_inside:
             _suction_row(e, nodes, (s, z, along, reach), axes, tables, geo, law, rules,
                          suction, tau)
@@ -352,7 +350,6 @@ def air_step(Q: np.ndarray, frames: tuple, y_SG: np.ndarray, xi: np.ndarray, tab
             _jet_row(e, s, z, axes, xi[k], tables, geo, law, turbulence, rules, jet)
         for j in range(N):
             f[k, j] = suction[j] + jet[j]
-            moments[k, j] = tau[j]
         _generalized_row(f[k], tau, nodes, centres, fused, gen[k])
         F_G, m_y = _reaction_row(suction, tau, centres, p_SG[k], fused)
         any_reaction = any_reaction or F_G.real != 0.0 or F_G.imag != 0.0

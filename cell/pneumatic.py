@@ -253,7 +253,7 @@ class PneumaticGripper(LeafSystem):
             return
         flat = air.total.ravel()
         total = np.column_stack((flat.real, flat.imag))
-        moment = np.zeros(flat.shape) if air.moment is None else air.moment.ravel()
+        moment = cast(FloatArray, air.moment).ravel()  # set with total (``_calc_cache``)
         active = np.flatnonzero((np.abs(total).sum(axis=1) > 0.0) | (moment != 0.0))
         f_W = total[active, 0:1] * self._ex + total[active, 1:2] * self._ez
         # the suction's moment about each link centre is about -y_S
@@ -294,7 +294,6 @@ def _batch(strip: Strip | Sequence[Strip], gripper_body: RigidBody | Sequence[Ri
         if not np.array_equal(st.lengths_m, s0.lengths_m) or st.thickness_m != s0.thickness_m:
             raise ValueError("the strips of a batch must have the same links and thickness")
     return strips, bodies, seeds
-
 
 
 __all__ = ["PneumaticConstants", "PneumaticGripper", "calibrated_constants"]

@@ -82,9 +82,10 @@ class SimulationSettings:
         fine_link_m: the length (m) of the strip's fine links over its gripped end (the last
             0.10 m, ``cell.strip.link_lengths``), 10 mm by default: its nodes, where contact
             is resolved, lie that far apart across the gripper's face and rim. A
-            discretisation setting, not physics: the one-trial grasp threshold depends on it
-            (README, where the strip lies); halving it needs 10 more links for the same coarse
-            part (``num_links``).
+            discretisation setting, not physics: with law 3 integrated over each link the
+            thresholds do not depend on it to the 5 kPa step (docs/node_spacing; they did with
+            law 3 sampled at the link centres); halving it needs 10 more links for the same
+            coarse part (``num_links``).
     """
 
     num_links: int = 50

@@ -107,12 +107,13 @@ def _field(strip: object, c: PneumaticConstants, redirect: bool = False) -> AirF
 
 
 def _shape(strip: _Flat, *, edge_s: float, peel_deg: float = 0.0, peel_from: float = 0.02,
-           ) -> tuple[np.ndarray, ...]:
+           h_m: float = 0.0) -> tuple[np.ndarray, ...]:
     """Nodes (free end first) of a strip whose gripped edge is at s = edge_s on a face pointing
-    down (x_T = +x, z_T = -z, the face at z = 0): flat on the grid up to s = peel_from, then
-    peeling away from the face (downwards) at peel_deg; link tangents and centres."""
+    down (x_T = +x, z_T = -z, the face at z = 0): parallel to the face h_m below it (on the
+    grid by default) up to s = peel_from, then peeling away from the face (downwards) at
+    peel_deg; link tangents and centres."""
     n = strip.num_links
-    z_c = -0.5 * strip.thickness_m  # the centre line half a thickness below the face
+    z_c = -h_m - 0.5 * strip.thickness_m  # the centre line half a thickness below h
     pts = [complex(edge_s, z_c)]
     ang = np.deg2rad(peel_deg)
     for _ in range(n):
@@ -132,17 +133,6 @@ def _suction_total(c: PneumaticConstants, **shape: float) -> float:
                             np.array([0j]), 0.5)
     assert out is not None
     return float(np.abs(out[0].sum()))
-
-
-def _flat_at(strip: _Flat, *, edge_s: float, h_m: float) -> tuple[np.ndarray, ...]:
-    """Tangents, nodes (free end first) and centres of a strip parallel to a face pointing
-    down (x_T = +x, z_T = -z, the face at z = 0), h below it, from its gripped edge at
-    s = edge_s towards +s."""
-    z_c = -h_m - 0.5 * strip.thickness_m
-    pts = edge_s + np.concatenate([[0.0], np.cumsum(strip.lengths_m)]) + 1j * z_c
-    nodes = pts[::-1][None, :]
-    d = np.diff(nodes, axis=1)
-    return d / np.abs(d), nodes, nodes[:, :-1] + 0.5 * d
 
 
 def _face_share(c: PneumaticConstants, s_from: float, moment: int) -> float:
@@ -185,7 +175,7 @@ def test_suction_on_a_parallel_strip_is_the_face_integral_wherever_its_nodes_fal
         cases.append((edge, _face_share(C, edge, 0),
                       _face_share(C, edge, 1)))
     for edge, share, first_moment in cases:
-        e, nodes, centres = _flat_at(strip, edge_s=edge, h_m=h)
+        e, nodes, centres = _shape(strip, edge_s=edge, h_m=h)
         out = field.link_forces(e, nodes, centres, *axes, 0.5)
         assert out is not None
         total = out.suction.sum()
